@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile.checks import positive
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["METHODS", "detrend"]
@@ -149,6 +150,7 @@ def _check_parameters(method: str, func: Callable, kw: dict[str, Any]) -> None:
             )
 
 
+@records()
 def detrend(profile: Profile, method: str = "linear", **kw: Any) -> Profile:
     """The profile with its trend removed, as a new `Profile`.
 

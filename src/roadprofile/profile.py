@@ -119,7 +119,8 @@ class Profile:
         self._start = start
         self._name = str(name)
         self._meta = MappingProxyType(dict(meta or {}))
-        self._history = tuple(str(step) for step in history)
+        # a `processing.Step` stays one (it is a str that also says who took the step)
+        self._history = tuple(s if isinstance(s, str) else str(s) for s in history)
 
     # -- the header ----------------------------------------------------------------
     @property
@@ -217,6 +218,13 @@ class Profile:
             self._name if name is None else name,
             merged,
             history=(*self._history, step),
+        )
+
+    def with_history(self, history: Iterable[str]) -> Profile:
+        """This profile (the same samples, shared read-only) with another `history`."""
+        return Profile(
+            _Kept(self._elevation), self._dx, self._start, self._name, self._meta,
+            history=history,
         )
 
     def to_frame(self):

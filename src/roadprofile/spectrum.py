@@ -7,12 +7,13 @@ scipy.signal's Welch or periodogram estimator; `Spectrum` holds it, with octave 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from types import MappingProxyType
 from typing import Any
 
 import numpy as np
 
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["psd", "Spectrum", "METHODS", "DEFAULT_SEGMENT_LENGTH", "OCTAVE_FRACTIONS"]
@@ -69,6 +70,9 @@ class Spectrum:
         Label, usually the profile's name.
     meta : mapping
         How it was estimated (method, window, overlap, detrend, dx of the profile).
+    history : iterable of str
+        The processing steps that made it: its profile's history, then the estimate
+        (see `roadprofile.processing`).
 
     Notes
     -----
@@ -91,6 +95,7 @@ class Spectrum:
     bin_count: np.ndarray | None = None
     name: str = ""
     meta: Mapping[str, Any] = field(default_factory=dict)
+    history: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         n = _as_array(self.n, "n")
@@ -116,6 +121,13 @@ class Spectrum:
             count.setflags(write=False)
             object.__setattr__(self, "bin_count", count)
         object.__setattr__(self, "meta", MappingProxyType(dict(self.meta)))
+        steps = (self.history,) if isinstance(self.history, str) else self.history
+        history = tuple(s if isinstance(s, str) else str(s) for s in steps)
+        object.__setattr__(self, "history", history)
+
+    def with_history(self, history) -> Spectrum:
+        """This spectrum with another `history` (the arrays shared, read-only)."""
+        return replace(self, history=tuple(history))
 
     def __repr__(self) -> str:
         kind = f"1/{self.fraction} octave bands" if self.fraction else "FFT grid"
@@ -207,6 +219,7 @@ class Spectrum:
             bin_count=count,
             name=self.name,
             meta={**self.meta, "bands": f"1/{fraction} octave"},
+            history=(*self.history, f"averaged in 1/{fraction} octave bands"),
         )
 
 
@@ -294,6 +307,7 @@ def _periodogram(z, dx, nperseg, window, overlap, detrend):
 METHODS = {"welch": _welch, "periodogram": _periodogram}
 
 
+@records()
 def psd(
     profile: Profile,
     *,
@@ -373,4 +387,15 @@ def psd(
             "detrend": detrend,
             "dx": profile.dx,
         },
+        history=(*profile.history, _step(method, nperseg * profile.dx, n_segments, window)),
+    )
+
+
+def _step(method: str, segment_length: float, n_segments: int, window) -> str:
+    """The history entry of an estimate."""
+    if method == "periodogram":
+        return f"psd periodogram: one segment of {segment_length:g} m, {window!r} window"
+    return (
+        f"psd {method}: {n_segments} segment(s) of {segment_length:g} m averaged, "
+        f"{window!r} window"
     )
