@@ -73,7 +73,14 @@ mathjax_path = "mathjax/tex-chtml.js"
 autodoc_default_options = {"members": False, "undoc-members": False}
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the NumPy docstrings state types and units
-autodoc_preserve_defaults = True
+# Off, and keep it off: preserving the source text of defaults makes autodoc set
+# ``__signature__`` on the live function objects (``blanking_band=0.2 * IN`` as a text
+# object), and the pages' examples run in this same process: code that reads a default
+# through inspect.signature (``roadprofile smoothness`` reads profile_index's) then got the
+# text, not the number, whenever an API page was read before the page (a sequential build).
+# The signatures show the values, as the docstrings state them (``default 0.00508``).
+# tests/test_docs.py builds an API entry and a command on one page to keep it so.
+autodoc_preserve_defaults = False
 autosummary_generate = False
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
@@ -103,3 +110,29 @@ pd.set_option("display.width", 92)
 pd.set_option("display.max_columns", 30)
 
 
+# -- page order ------------------------------------------------------------------------------
+# No page's examples may depend on another page having run first (each page has its own
+# namespace and scratch directory, see _ext/runcode.py). To check it, read the pages in
+# another order: ROADPROFILE_DOCS_ORDER=reverse, or shuffle[:SEED] (default: sorted, as
+# Sphinx reads them; the order of the toctree does not matter to the reading).
+DOCS_ORDER = os.environ.get("ROADPROFILE_DOCS_ORDER", "")
+
+
+def _reorder_pages(app, env, docnames: list[str]) -> None:
+    if DOCS_ORDER == "reverse":
+        docnames.reverse()
+    elif DOCS_ORDER.startswith("shuffle"):
+        import random
+
+        seed = DOCS_ORDER.partition(":")[2] or "0"
+        random.Random(int(seed)).shuffle(docnames)
+    elif DOCS_ORDER:
+        raise ValueError(
+            f"ROADPROFILE_DOCS_ORDER={DOCS_ORDER!r}: expected reverse or shuffle[:SEED]"
+        )
+    if DOCS_ORDER:
+        print(f"docs: reading {len(docnames)} pages in {DOCS_ORDER} order: {docnames[:3]} ...")
+
+
+def setup(app):
+    app.connect("env-before-read-docs", _reorder_pages)

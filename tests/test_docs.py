@@ -3,6 +3,8 @@ figures (the build itself, ``bash docs/build.sh``, checks that every page render
 
 import ast
 import importlib.util
+import inspect
+import io
 import re
 import shutil
 import subprocess
@@ -172,3 +174,68 @@ def test_the_build_rejects_pages_that_load_from_the_network():
     for page, remote in pages.items():
         found = subprocess.run(["grep", "-Eiq", pattern], input=page, text=True, check=False)
         assert (found.returncode == 0) == bool(remote), page
+
+
+def test_an_api_entry_does_not_change_the_defaults_a_later_command_reads(tmp_path):
+    # The docs run their commands in the build's process (docs/_ext/runcode.py), after the
+    # API pages' autodoc, in a sequential build. With autodoc_preserve_defaults autodoc set
+    # __signature__ on the functions it documented, with the defaults' source text
+    # ("0.2 * IN"), and `roadprofile smoothness`, which takes its default blanking band from
+    # profile_index's signature, then failed. One page here: the API entry, then the command,
+    # with docs/conf.py's extensions and autodoc settings.
+    pytest.importorskip("sphinx")
+    from sphinx.application import Sphinx
+
+    values = conf()
+    wanted = {"sphinx.ext.autodoc", "numpydoc", "runcode"}
+    extensions = [name for name in values["extensions"] if name in wanted]
+    assert {"sphinx.ext.autodoc", "runcode"} <= set(extensions)
+    if "numpydoc" in extensions and importlib.util.find_spec("numpydoc") is None:
+        extensions.remove("numpydoc")
+    settings = {name: value for name, value in values.items() if name.startswith("autodoc_")}
+    source, scratch = tmp_path / "source", tmp_path / "extra"
+    source.mkdir()
+    road = tmp_path / "road.csv"
+    roadprofile.write(roadprofile.synthesize("B", length=60.0, dx=0.1, seed=1), road)
+    lines = [
+        "import sys",
+        f"sys.path.insert(0, {str(DOCS / '_ext')!r})",
+        f"extensions = {extensions!r}",
+        f"runcode_root = {str(ROOT)!r}",
+        f"runcode_extra_dir = {str(scratch)!r}",
+        *(f"{name} = {value!r}" for name, value in settings.items()),
+    ]
+    (source / "conf.py").write_text("\n".join(lines) + "\n", "utf-8")
+    (source / "index.rst").write_text(
+        "Page\n====\n\n.. autofunction:: roadprofile.profile_index\n\n"
+        f".. runcommand:: roadprofile smoothness {road} --segment 20 --json\n",
+        "utf-8",
+    )
+    function = roadprofile.profile_index
+    defaults = {
+        name: parameter.default
+        for name, parameter in inspect.signature(function).parameters.items()
+        if parameter.default is not parameter.empty
+    }
+    warnings = io.StringIO()
+    try:
+        app = Sphinx(
+            source,
+            source,
+            tmp_path / "out",
+            tmp_path / "doctrees",
+            "dummy",
+            status=None,
+            warning=warnings,
+            freshenv=True,
+        )
+        app.build()
+        after = inspect.signature(function).parameters
+        assert isinstance(after["blanking_band"].default, float)
+        assert {name: after[name].default for name in defaults} == defaults
+        assert app.statuscode == 0 and not warnings.getvalue(), warnings.getvalue()
+        text = app.env.get_doctree("index").astext()
+        # the entry, and the command's JSON with the default blanking band
+        assert "blanking_band=0.00508" in text and '"blanking_band_m": 0.00508' in text
+    finally:
+        vars(function).pop("__signature__", None)  # no other test sees a failure's leftovers

@@ -10,6 +10,7 @@ from __future__ import annotations
 import contextlib
 import io
 import os
+import random
 import shlex
 import shutil
 import subprocess
@@ -35,7 +36,15 @@ SLOW_PAGE_S = 15.0
 # a script run by runcommand that takes longer than this fails the build
 SCRIPT_TIMEOUT_S = 120.0
 _STATE = "runcode"
+# process-wide state a page's code could change, as it was before the first page (the
+# extension is set up after conf.py has run): every page starts from it, so no page's output
+# depends on which pages were read before it in the same process (a sequential build reads
+# them all in one; -j N splits them among N)
 _NUMPY_PRINT_OPTIONS = np.get_printoptions()
+_NUMPY_ERRORS = np.geterr()
+_NUMPY_RANDOM = np.random.get_state()  # noqa: NPY002 (the legacy global state is the point)
+_RANDOM = random.getstate()
+_MATPLOTLIB_RC: dict = {}
 
 
 def _page_state(directive) -> dict:
@@ -44,7 +53,7 @@ def _page_state(directive) -> dict:
     state = env.temp_data.get(_STATE)
     if state is None:
         docname = env.docname
-        scratch = Path(env.app.doctreedir) / "runcode" / docname
+        scratch = Path(env.doctreedir) / "runcode" / docname
         shutil.rmtree(scratch, ignore_errors=True)
         scratch.mkdir(parents=True)
         state = {"namespace": {"__name__": "__main__"}, "scratch": scratch, "figures": 0}
@@ -55,8 +64,33 @@ def _page_state(directive) -> dict:
 
 
 def _reset_global_options() -> None:
-    """Undo what an earlier page's code set process-wide (numpy's print options)."""
+    """Undo what an earlier page's code set process-wide: numpy's print options, error
+    handling and global random state, Python's random state, matplotlib's settings and
+    open figures."""
     np.set_printoptions(**_NUMPY_PRINT_OPTIONS)
+    np.seterr(**_NUMPY_ERRORS)
+    np.random.set_state(_NUMPY_RANDOM)  # noqa: NPY002
+    random.setstate(_RANDOM)
+    if "matplotlib" in sys.modules:
+        import matplotlib
+
+        if _MATPLOTLIB_RC:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")  # deprecated settings are warned of
+                matplotlib.rcParams.update(_MATPLOTLIB_RC)
+        if "matplotlib.pyplot" in sys.modules:
+            sys.modules["matplotlib.pyplot"].close("all")
+
+
+def _snapshot_matplotlib(app) -> None:
+    """matplotlib's settings once conf.py has run (MPLBACKEND=Agg), for _reset_global_options."""
+    import matplotlib
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        _MATPLOTLIB_RC.update(
+            (key, value) for key, value in matplotlib.rcParams.items() if key != "backend"
+        )
 
 
 @contextlib.contextmanager
@@ -268,6 +302,7 @@ def setup(app):
     app.add_directive("scratch-figure", ScratchFigure)
     app.add_config_value("runcode_root", "", "env")
     app.add_config_value("runcode_extra_dir", "", "env")
+    app.connect("builder-inited", _snapshot_matplotlib)
     app.connect("doctree-read", _report_slow_page)
     # a page's output depends on the library, not only on its own source: always re-read
     app.connect("env-get-outdated", lambda app, env, added, changed, removed: list(env.found_docs))
