@@ -422,6 +422,7 @@ def timing_table(
     title: str | None = None,
     cpu: bool = False,
     median: bool = True,
+    extra: dict[str, Callable[[str, Timing], Any]] | None = None,
 ) -> Table:
     """A `Table` of timings: best, median, [CPU], time / peer's, [peak RSS].
 
@@ -438,6 +439,8 @@ def timing_table(
         by other work on a shared machine).
     median : bool
         Add the median wall time.
+    extra : dict of str to callable, optional
+        More columns: header -> ``cell(name, timing)``.
 
     Returns
     -------
@@ -449,6 +452,8 @@ def timing_table(
         columns.append(f"x {peer}" + " (CPU)" * cpu)
     with_rss = any(t.rss_mb is not None for t in timings.values())
     columns += ["peak RSS"] * with_rss
+    extra = extra or {}
+    columns += list(extra)
     table = Table(*columns, title=title)
     for name, t in timings.items():
         cells = [name, format_time(t.best)]
@@ -458,9 +463,10 @@ def timing_table(
             cells.append(format_ratio(getattr(t, key) / getattr(timings[peer], key)))
         if with_rss:
             cells.append("" if t.rss_mb is None else f"{t.rss_mb:.1f} MiB")
+        cells += [cell(name, t) for cell in extra.values()]
         table.add(*cells)
     runs = sorted({len(t.wall) for t in timings.values()})
-    table.note(f"best and median of {'/'.join(map(str, runs))} runs")
+    table.note(f"best{' and median' * median} of {'/'.join(map(str, runs))} runs")
     for source in dict.fromkeys(t.rss_source for t in timings.values() if t.rss_mb is not None):
-        table.note(f"peak RSS: {source}")
+        table.note(source)
     return table

@@ -1,23 +1,26 @@
 """Benchmark: rp.iri_continuous and rp.localized_roughness against a plain per-window loop.
 
-100 km at 0.25 m (400,000 samples), the FHWA 25 ft (7.62 m) base length. The peer is what a
-script without a moving sum does: the quarter car run once (the same `_run`), then a Python
-loop that averages every window; it runs on 4 km and is scaled by 25 (it is linear in N,
-shown by its own 2 km and 4 km times). The cost of ours as N grows tenfold must be about
-tenfold (O(N); from 10 to 100 km the arrays leave the CPU cache, so 100 to 1000 km
-is the clean step). Peak RSS of the process via ``resource.getrusage``. Run:
-``python benchmarks/bench_continuous.py``.
+Measures both on roads of 10 and 100 km at 0.25 m (400,000 samples at 100 km), the FHWA
+25 ft (7.62 m) base length, then iri_continuous on 1000 km. The peers are what a script
+without a moving sum does: the quarter car run once (the same `_run`), then a Python loop
+that averages every window (plain ``sum`` and numpy ``mean``); they run on 2 and 4 km and
+are scaled to 100 km (linear in N, shown by their own 2 and 4 km times). The cost of ours
+as N grows tenfold must be about tenfold (O(N); from 10 to 100 km the arrays leave the CPU
+cache, so 100 to 1000 km is the clean step). Goal: at most 0.5 s for 400k samples. Peak RSS
+is this process's (``getrusage`` high-water mark) after each stage.
+
+Run: ``python benchmarks/bench_continuous.py [--length 100000] [--peer-length 4000]``;
+quick: ``python benchmarks/bench_continuous.py --quick`` (4 km, peers on 200 and 400 m).
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
-import resource
-import sys
-import time
 import warnings
 
 import numpy as np
+from _harness import RSS_SELF, format_time, measure, peak_rss_mb, timing_table
 
 import roadprofile as rp
 
@@ -32,15 +35,6 @@ def road(length: float, seed: int = 1) -> rp.Profile:
     with warnings.catch_warnings():  # at 0.25 m the ISO band is cut at 2 cycles/m: fine
         warnings.simplefilter("ignore")
         return rp.synthesize("B", length=length, dx=DX_M, seed=seed)
-
-
-def best_of(repeats: int, function, *args, **kwargs) -> tuple[float, object]:
-    best, result = np.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = function(*args, **kwargs)
-        best = min(best, time.perf_counter() - start)
-    return best, result
 
 
 def per_window_loop(profile: rp.Profile) -> list[float]:
@@ -59,74 +53,73 @@ def per_window_numpy(profile: rp.Profile) -> list[float]:
     return [float(rectified[j : j + m].mean()) for j in range(rectified.size - m + 1)]
 
 
-def peak_rss_mb() -> float:
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss  # kB on Linux, bytes on macOS
-    return rss / (1024 * 1024 if sys.platform == "darwin" else 1024)
-
-
-def main() -> None:
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--length", type=float, default=LENGTH_M, help="the long road [m]")
+    parser.add_argument("--peer-length", type=float, default=4000.0, help="peers' road [m]")
+    parser.add_argument("--quick", action="store_true", help="4 km; peers on 400 m")
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.length, args.peer_length = 4000.0, 400.0
+    length = args.length
     print(f"Continuous IRI, base length {BASE_M} m, dx = {DX_M} m; best of repeated runs\n")
     at_import = peak_rss_mb()
-    roads = {"10 km": road(LENGTH_M / 10, seed=2), "100 km": road(LENGTH_M)}
+    roads = {f"{length / 10_000:g} km": road(length / 10, seed=2),
+             f"{length / 1000:g} km": road(length)}
     before = peak_rss_mb()
     threshold = "160 in/mi"
-    rp.iri_continuous(roads["10 km"])  # warm: the Golden Car's matrices are cached
-    rows = []
+    rp.iri_continuous(next(iter(roads.values())))  # warm: the Golden Car's matrices are cached
+    cont, lr = [], []
     for label, profile in roads.items():
-        t_cont, series = best_of(5, rp.iri_continuous, profile, base_length=BASE_M)
-        t_lr, stretches = best_of(
-            5, rp.localized_roughness, profile, base_length=BASE_M, threshold=threshold
-        )
-        t_iri, _ = best_of(5, rp.iri, profile)
-        rows.append((label, profile.n, t_cont, t_lr, t_iri, len(stretches), series.size))
-    header = (
-        f"{'road':>7} {'samples':>8} {'iri_continuous':>15} {'localized_roughness':>20} "
-        f"{'rp.iri (one run)':>17} {'stretches':>10}"
-    )
-    print(header)
-    print("-" * len(header))
-    for label, n, t_cont, t_lr, t_iri, count, _ in rows:
-        print(
-            f"{label:>7} {n:8d} {t_cont * 1e3:12.1f} ms {t_lr * 1e3:17.1f} ms "
-            f"{t_iri * 1e3:14.1f} ms {count:10d}"
-        )
-    scale = rows[1][2] / rows[0][2], rows[1][3] / rows[0][3]
-    print(
-        f"\nN x 10 -> time x {scale[0]:.1f} (iri_continuous), x {scale[1]:.1f} "
-        "(localized_roughness)"
-    )
+        cont.append(measure(rp.iri_continuous, profile, base_length=BASE_M, repeats=5))
+        lr.append(measure(
+            rp.localized_roughness, profile, base_length=BASE_M, threshold=threshold, repeats=5
+        ))
+        timings = {
+            "iri_continuous": cont[-1],
+            "localized_roughness": lr[-1],
+            "rp.iri (one run)": measure(rp.iri, profile, repeats=5),
+        }
+        timing_table(
+            timings, "rp.iri (one run)", title=f"{label} road, {profile.n} samples",
+            extra={"stretches": lambda name, t: len(t.result) if name == "localized_roughness"
+                   else ""},
+        ).print()
+        print()
+    scale = cont[1].best / cont[0].best, lr[1].best / lr[0].best
+    print(f"N x 10 -> time x {scale[0]:.1f} (iri_continuous), x {scale[1]:.1f} "
+          "(localized_roughness)")
     after_runs = peak_rss_mb()
-    huge = road(10 * LENGTH_M, seed=5)
-    t_huge, _ = best_of(3, rp.iri_continuous, huge, base_length=BASE_M)
-    print(
-        f"1000 km ({huge.n} samples): iri_continuous {t_huge * 1e3:.0f} ms, "
-        f"x {t_huge / rows[1][2]:.1f} the 100 km time for x 10 the samples"
-    )
+    huge = road(10 * length, seed=5)
+    t_huge = measure(rp.iri_continuous, huge, base_length=BASE_M, repeats=3).best
+    print(f"{10 * length / 1000:g} km ({huge.n} samples): iri_continuous {format_time(t_huge)}, "
+          f"x {t_huge / cont[1].best:.1f} the {length / 1000:g} km time for x 10 the samples")
     del huge
 
-    t_cont_100, t_lr_100 = rows[1][2], rows[1][3]
-    two, four = road(2_000.0, seed=3), road(4_000.0, seed=4)
-    ours_4 = rp.iri_continuous(four, base_length=BASE_M).to_numpy()
-    print("\nper-window peers (same one-run quarter car; 2 km and 4 km, scaled to 100 km):")
+    t_cont, t_lr = cont[1].best, lr[1].best
+    half, full = road(args.peer_length / 2, seed=3), road(args.peer_length, seed=4)
+    ours = rp.iri_continuous(full, base_length=BASE_M).to_numpy()
+    print(f"\nper-window peers (same one-run quarter car; {args.peer_length / 2000:g} km and "
+          f"{args.peer_length / 1000:g} km, scaled to {length / 1000:g} km):")
     for name, peer in (("plain Python sum", per_window_loop), ("numpy mean", per_window_numpy)):
-        t_2, _ = best_of(1, peer, two)
-        t_4, values = best_of(1, peer, four)
-        error = np.abs(np.asarray(values) - ours_4).max()
-        t_100 = t_4 * LENGTH_M / 4_000.0
+        t_half = measure(peer, half, repeats=1).best
+        timing = measure(peer, full, repeats=1)
+        error = np.abs(np.asarray(timing.result) - ours).max()
+        scaled = timing.best * length / args.peer_length
         print(
-            f"  {name:<17} 2 km {t_2:.3f} s, 4 km {t_4:.3f} s (x {t_4 / t_2:.1f} for x 2); "
-            f"100 km ~ {t_100:.1f} s = {t_100 / t_cont_100:.0f}x iri_continuous; "
+            f"  {name:<17} {format_time(t_half)}, then {format_time(timing.best)} "
+            f"(x {timing.best / t_half:.1f} for x 2); {length / 1000:g} km ~ "
+            f"{format_time(scaled)} = {scaled / t_cont:.0f}x iri_continuous; "
             f"max difference {error:.1e} m/km"
         )
-    verdict = "met" if max(t_cont_100, t_lr_100) <= GOAL_S else "MISSED"
-    print(
-        f"\ngoal <= {GOAL_S} s for 400k samples: {verdict} "
-        f"(iri_continuous {t_cont_100:.3f} s, localized_roughness {t_lr_100:.3f} s)"
-    )
-    print(
-        f"peak RSS: {at_import:.0f} MB after import, {before:.0f} MB with the 10 + 100 km roads, "
-        f"{after_runs:.0f} MB after the 10 and 100 km runs, {peak_rss_mb():.0f} MB with 1000 km"
-    )
+    verdict = "met" if max(t_cont, t_lr) <= GOAL_S else "MISSED"
+    if length != LENGTH_M:
+        verdict = f"not judged on {roads[f'{length / 1000:g} km'].n} samples"
+    print(f"\ngoal <= {GOAL_S} s for 400k samples: {verdict} "
+          f"(iri_continuous {t_cont:.3f} s, localized_roughness {t_lr:.3f} s)")
+    print(f"{RSS_SELF}: {at_import:.0f} MiB after import, {before:.0f} MiB with the two roads, "
+          f"{after_runs:.0f} MiB after their runs, {peak_rss_mb():.0f} MiB with "
+          f"{10 * length / 1000:g} km")
 
 
 if __name__ == "__main__":

@@ -1,45 +1,38 @@
 """Benchmark: rp.iri against a plain-Python Sayers loop and scipy.signal.dlsim.
 
-A 10 km road at 0.05 m and at 0.25 m spacing; all three run the same exact discrete Golden
-Car (ST, PR from the matrix exponential). Run: ``python benchmarks/bench_iri.py``.
+Measures the time of the IRI (ASTM E1926) of a 10 km class-B road (`rp.synthesize`) at
+0.05 m and at 0.25 m spacing; all run the same exact discrete Golden Car (ST, PR from the
+matrix exponential). Peers: Sayers' loop in plain Python floats, ``scipy.signal.dlsim`` on
+the state-space model and ``scipy.signal.lfilter`` on its transfer function (``ss2tf``);
+ratios are time / rp.iri (warm). Then the accuracy of rp.iri and of lfilter against the
+plain loop on a 300 m road down to 1 mm spacing. All in one process, best of repeated runs.
+
+Run: ``python benchmarks/bench_iri.py [--length 10000]``; quick:
+``python benchmarks/bench_iri.py --quick`` (1 km, the accuracy road 100 m).
 """
 
 from __future__ import annotations
 
+import argparse
 import importlib
-import time
 import warnings
 
 import numpy as np
+from _harness import measure, timing_table
 from scipy import signal
 
 import roadprofile as rp
 
-iri = rp.iri  # through the package first, so that it keeps the function
 IRI = importlib.import_module("roadprofile.roughness")
 LENGTH_M = 10_000.0
 SPACINGS_M = (0.05, 0.25)
 
 
 def road(length: float, dx: float, seed: int = 1) -> rp.Profile:
-    """A class-B road from rp.synthesize if it is there yet, else a random-walk road."""
-    try:
-        with warnings.catch_warnings():  # at 0.25 m the ISO band is cut at 2 cycles/m: fine
-            warnings.simplefilter("ignore")
-            return rp.synthesize("B", length=length, dx=dx, seed=seed)
-    except (AttributeError, ImportError, NotImplementedError):
-        rng = np.random.default_rng(seed)
-        steps = rng.normal(0.0, 2e-3 * np.sqrt(dx), int(round(length / dx)) + 1)
-        return rp.Profile(np.cumsum(steps), dx, name="random walk")
-
-
-def best_of(repeats: int, function, *args, **kwargs) -> tuple[float, object]:
-    best, result = np.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = function(*args, **kwargs)
-        best = min(best, time.perf_counter() - start)
-    return best, result
+    """A class-B road of `length` m at `dx`."""
+    with warnings.catch_warnings():  # at 0.25 m the ISO band is cut at 2 cycles/m: fine
+        warnings.simplefilter("ignore")
+        return rp.synthesize("B", length=length, dx=dx, seed=seed)
 
 
 def slopes_and_start(profile: rp.Profile) -> tuple[np.ndarray, list[float]]:
@@ -88,38 +81,40 @@ def with_ss2tf(profile: rp.Profile) -> float:
     return 1000.0 * np.abs(out).mean()
 
 
-def main() -> None:
-    print(f"IRI of a {LENGTH_M / 1000:g} km road; best of repeated runs, one process\n")
-    header = (
-        f"{'dx [m]':>7} {'samples':>8} {'method':<34} {'time':>10} {'ratio':>8} {'IRI m/km':>12}"
-    )
-    print(header)
-    print("-" * len(header))
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--length", type=float, default=LENGTH_M, help="road length [m]")
+    parser.add_argument("--accuracy-length", type=float, default=300.0, help="[m]")
+    parser.add_argument("--quick", action="store_true", help="1 km; accuracy road 100 m")
+    args = parser.parse_args(argv)
+    if args.quick:
+        args.length, args.accuracy_length = 1000.0, 100.0
+
+    print(f"IRI of a {args.length / 1000:g} km road; best of repeated runs, one process\n")
     for dx in SPACINGS_M:
-        profile = road(LENGTH_M, dx)
+        profile = road(args.length, dx)
         IRI._exact_discretisation.cache_clear()
         IRI._sections.cache_clear()
-        cold, _ = best_of(1, iri, profile)
-        ours, value = best_of(20, iri, profile)
-        rows = [
-            ("rp.iri (cold: first call, expm)", cold, value),
-            ("rp.iri (warm)", ours, value),
-            ("plain-Python loop", *best_of(2, plain_loop, profile)),
-            ("scipy.signal.dlsim", *best_of(2, with_dlsim, profile)),
-            ("lfilter on ss2tf (4th order)", *best_of(3, with_ss2tf, profile)),
-        ]
-        for name, seconds, result in rows:
-            print(
-                f"{dx:7.2f} {profile.n:8d} {name:<34} {seconds * 1e3:8.2f} ms "
-                f"{seconds / ours:7.1f}x {result:12.9f}"
-            )
+        timings = {"rp.iri (cold: first call, expm)": measure(rp.iri, profile, repeats=1)}
+        timings["rp.iri (warm)"] = measure(rp.iri, profile, repeats=20)
+        timings["plain-Python loop"] = measure(plain_loop, profile, repeats=2)
+        timings["scipy.signal.dlsim"] = measure(with_dlsim, profile, repeats=2)
+        timings["lfilter on ss2tf (4th order)"] = measure(with_ss2tf, profile, repeats=3)
+        timing_table(
+            timings,
+            peer="rp.iri (warm)",
+            title=f"dx = {dx:.2f} m, {profile.n} samples",
+            extra={"IRI m/km": lambda _, t: f"{t.result:.9f}"},
+        ).print()
         print()
-    print("ratio: time / rp.iri (warm); all IRIs agree to the digits shown.\n")
-    print("Accuracy against the plain loop (relative IRI error), 300 m road:")
+    print("all IRIs agree to the digits shown.\n")
+    print(
+        f"Accuracy against the plain loop (relative IRI error), {args.accuracy_length:g} m road:"
+    )
     for dx in (0.05, 0.01, 0.002, 0.001):
-        profile = road(300.0, dx, seed=3)
+        profile = road(args.accuracy_length, dx, seed=3)
         reference = plain_loop(profile)
-        errors = [abs(f(profile) / reference - 1) for f in (iri, with_ss2tf)]
+        errors = [abs(f(profile) / reference - 1) for f in (rp.iri, with_ss2tf)]
         print(f"  dx = {dx:5.3f} m: rp.iri {errors[0]:.1e}, lfilter on ss2tf {errors[1]:.1e}")
 
 
