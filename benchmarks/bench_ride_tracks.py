@@ -1,24 +1,28 @@
 """Benchmark: vehicle.sweep of a two-track road against one track, and against scipy.signal.lsim.
 
-Two class-B tracks (two seeds) of `--length` m (default 10 km) at 0.05 m, at the paper's six
-speeds 20-120 km/h. A two-track sweep runs the half-car on each track in turn, so its time
-should be twice one track's and its peak memory that of one track (each speed's response is
-reduced to its row and dropped). The peer is `scipy.signal.lsim` on the car's state-space
-model, the road inputs on the same output grid, for both tracks and every speed (timed on the
-first `--lsim-length` m of each ride and scaled to the whole, as bench_simulate does).
-Times are the best of `--repeats` runs in this process (the machine may be shared); peak
-memory is tracemalloc's peak of the call (numpy's buffers included), beside the process's
-peak RSS. Run: ``python benchmarks/bench_ride_tracks.py [--length 10000] [--repeats 3]``.
+Measures `vehicle.sweep` of the half car on two class-B tracks (two seeds) of ``--length`` m
+(default 10 km) at 0.05 m, at the paper's six speeds 20-120 km/h. A two-track sweep runs the
+half car on each track in turn, so its time should be twice one track's and its peak memory
+that of one track (each speed's response is reduced to its row and dropped). The peer is
+``scipy.signal.lsim`` on the car's state-space model, the road inputs on the same output
+grid, for both tracks and every speed (timed on the first ``--lsim-length`` m of each ride
+and scaled to the whole, as bench_simulate does). Times are the best of ``--repeats`` runs
+in this process (the machine may be shared); peak memory is tracemalloc's peak of one call
+(numpy's buffers included), beside this process's peak RSS (getrusage high-water mark).
+
+Run: ``python benchmarks/bench_ride_tracks.py [--length 10000] [--repeats 3]
+[--lsim-length 500]``; quick: ``python benchmarks/bench_ride_tracks.py --quick`` (500 m,
+one run, lsim on 100 m).
 """
 
 from __future__ import annotations
 
 import argparse
-import resource
 import time
 import tracemalloc
 
 import numpy as np
+from _harness import RSS_SELF, compare, measure, peak_rss_mb
 from scipy import signal
 
 import roadprofile as rp
@@ -27,17 +31,13 @@ from vehicle.sweep import SPEEDS_KMH
 
 
 def measured(repeats: int, function, *args):
-    """(best seconds, tracemalloc peak bytes of one call, result)."""
-    best, result = np.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = function(*args)
-        best = min(best, time.perf_counter() - start)
+    """(best seconds, tracemalloc peak bytes of one more call, result)."""
+    timing = measure(function, *args, repeats=repeats)
     tracemalloc.start()
     function(*args)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
-    return best, peak, result
+    return timing.best, peak, timing.result
 
 
 def lsim_seconds(car, tracks, piece_m: float) -> float:
@@ -59,12 +59,15 @@ def lsim_seconds(car, tracks, piece_m: float) -> float:
     return total
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length", type=float, default=10_000.0, help="track length [m]")
     parser.add_argument("--repeats", type=int, default=3, help="timed runs of each sweep")
     parser.add_argument("--lsim-length", type=float, default=500.0, help="lsim piece [m]")
-    options = parser.parse_args()
+    parser.add_argument("--quick", action="store_true", help="500 m, one run, lsim on 100 m")
+    options = parser.parse_args(argv)
+    if options.quick:
+        options.length, options.repeats, options.lsim_length = 500.0, 1, 100.0
 
     car = vehicle.HalfCar()
     tracks = tuple(
@@ -79,9 +82,8 @@ def main() -> None:
     print(f"two / one            {two / one:8.2f}     peak {two_peak / one_peak:7.2f}")
     peer = lsim_seconds(car, tracks, options.lsim_length)
     print(f"scipy.signal.lsim    {peer:8.2f} s   (both tracks, every speed, scaled)")
-    print(f"lsim / two-track sweep  {peer / two:.1f}")
-    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(f"process peak RSS     {rss:8.1f} MiB")
+    print(compare("two-track sweep", two, "scipy.signal.lsim", peer))
+    print(f"{RSS_SELF}: {peak_rss_mb():.1f} MiB")
 
 
 if __name__ == "__main__":

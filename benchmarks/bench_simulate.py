@@ -1,52 +1,33 @@
 """Benchmark: vehicle.simulate against scipy.signal.lsim and solve_ivp (DOP853).
 
-A 10 km class-B road at 0.05 m spacing driven at 120 km/h (200 000 steps of 1.5 ms).
-Both timings are the best of several runs in this process (the machine may be shared):
-``simulate`` best of `--repeats` (10), ``lsim`` best of `--lsim-repeats` (3) on the same grid.
-Run: ``python benchmarks/bench_simulate.py [--ivp-length 50] [--lsim-length 10000]``.
+Measures the half-car response to a 10 km class-B road (`rp.synthesize`) at 0.05 m spacing
+driven at 120 km/h (200 000 steps of 1.5 ms). Peers: ``scipy.signal.lsim`` on the car's
+state-space model on the same output grid (on the first ``--lsim-length`` m, scaled to the
+whole road) and ``scipy.integrate.solve_ivp`` (DOP853) on the first ``--ivp-length`` m.
+Timings are the best of several runs in this process (the machine may be shared):
+``simulate`` best of ``--repeats`` (10), ``lsim`` best of ``--lsim-repeats`` (3). Targets:
+simulate <= 50 ms, lsim / simulate >= 50x.
+
+Run: ``python benchmarks/bench_simulate.py [--length 10000] [--ivp-length 50]
+[--lsim-length 10000]``; quick: ``python benchmarks/bench_simulate.py --quick`` (1 km,
+solve_ivp on 5 m, 3 runs).
 """
 
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from _harness import compare, format_time, measure
 from scipy import integrate, signal
 
 import roadprofile as rp
 import vehicle
 
 LENGTH_M, DX_M, SPEED_KMH = 10_000.0, 0.05, 120.0
-GD_N0_CLASS_B = 64e-6  # m^3 at n0 = 0.1 cycles/m (ISO 8608 class B, geometric mean)
 
 
-def class_b_road(length: float, dx: float, seed: int = 1) -> rp.Profile:
-    """rp.synthesize if it exists yet, else random-phase ISO 8608 class B by inverse FFT."""
-    try:
-        return rp.synthesize("B", length=length, dx=dx, seed=seed)
-    except (AttributeError, ImportError):
-        pass
-    n = int(round(length / dx)) + 1
-    rng = np.random.default_rng(seed)
-    freq = np.fft.rfftfreq(n, dx)  # cycles/m
-    gd = np.zeros_like(freq)
-    gd[1:] = GD_N0_CLASS_B * (freq[1:] / 0.1) ** -2.0
-    amplitude = np.sqrt(2 * gd * (freq[1] - freq[0]))
-    spectrum = amplitude * np.exp(2j * np.pi * rng.random(freq.size)) * n / 2
-    return rp.Profile(np.fft.irfft(spectrum, n), dx, name="class B (numpy)")
-
-
-def best_of(repeats: int, function, *args, **kwargs) -> tuple[float, object]:
-    best, result = np.inf, None
-    for _ in range(repeats):
-        start = time.perf_counter()
-        result = function(*args, **kwargs)
-        best = min(best, time.perf_counter() - start)
-    return best, result
-
-
-def lsim_inputs(car, frame):
+def lsim_inputs(frame):
     road = frame[["front_road_m", "rear_road_m"]].to_numpy()
     slope = np.gradient(road, frame.index.to_numpy(), axis=0)
     return np.column_stack([road, slope])
@@ -78,35 +59,42 @@ def ivp(car, profile, speed_kmh, times):
     )
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__)
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--length", type=float, default=LENGTH_M, help="road length [m]")
     parser.add_argument("--ivp-length", type=float, default=50.0, help="solve_ivp piece [m]")
-    parser.add_argument("--lsim-length", type=float, default=LENGTH_M, help="lsim piece [m]")
+    parser.add_argument("--lsim-length", type=float, default=None, help="lsim piece [m]")
     parser.add_argument("--repeats", type=int, default=10, help="runs of simulate")
     parser.add_argument("--lsim-repeats", type=int, default=3, help="runs of lsim")
-    options = parser.parse_args()
+    parser.add_argument("--quick", action="store_true", help="1 km, solve_ivp on 5 m, 3 runs")
+    options = parser.parse_args(argv)
+    if options.quick:
+        options.length, options.ivp_length, options.repeats = 1000.0, 5.0, 3
+    length = options.length
+    lsim_length = length if options.lsim_length is None else options.lsim_length
 
     car = vehicle.HalfCar()
-    road = class_b_road(LENGTH_M, DX_M)
-    ours, frame = best_of(options.repeats, vehicle.simulate, car, road, SPEED_KMH)
+    road = rp.synthesize("B", length=length, dx=DX_M, seed=1)
+    simulated = measure(vehicle.simulate, car, road, SPEED_KMH, repeats=options.repeats)
+    ours, frame = simulated.best, simulated.result
     steps = len(frame)
     print(
         f"road: {road!r}, {SPEED_KMH:g} km/h, {steps} output steps of {frame.attrs['dt_s']:.3g} s"
     )
     print(
         f"vehicle.simulate       {ours * 1e3:9.1f} ms  ({ours / steps * 1e9:6.1f} ns/step, "
-        f"best of {options.repeats})"
+        f"best of {options.repeats}; median {format_time(simulated.median)})"
     )
 
-    piece = frame.iloc[: int(steps * min(options.lsim_length / LENGTH_M, 1.0))]
+    piece = frame.iloc[: int(steps * min(lsim_length / length, 1.0))]
     model = car.state_space()
     system = signal.StateSpace(*model)
-    inputs = lsim_inputs(car, piece)
+    inputs = lsim_inputs(piece)
     x0 = -np.linalg.solve(model.A, model.B[:, :2] @ inputs[0, :2])
-    seconds, _ = best_of(
-        options.lsim_repeats, signal.lsim, system, inputs, piece.index.to_numpy(), X0=x0
+    lsim = measure(
+        signal.lsim, system, inputs, piece.index.to_numpy(), X0=x0, repeats=options.lsim_repeats
     )
-    per_step = seconds / len(piece)
+    per_step = lsim.best / len(piece)
     lsim_total = per_step * steps
     scaled = "" if len(piece) == steps else f", scaled from {len(piece)} steps"
     print(
@@ -116,23 +104,25 @@ def main() -> None:
 
     short = road.segment(road.start, road.start + options.ivp_length)
     short_frame = vehicle.simulate(car, short, SPEED_KMH)
-    ivp_seconds, _ = best_of(1, ivp, car, short, SPEED_KMH, short_frame.index.to_numpy())
-    ours_short, _ = best_of(5, vehicle.simulate, car, short, SPEED_KMH)
+    ivp_seconds = measure(ivp, car, short, SPEED_KMH, short_frame.index.to_numpy(), repeats=1).best
+    ours_short = measure(vehicle.simulate, car, short, SPEED_KMH, repeats=5).best
     print(
-        f"solve_ivp DOP853 on {options.ivp_length:g} m: {ivp_seconds:.2f} s "
-        f"(ours on the same piece {ours_short * 1e3:.2f} ms, {ivp_seconds / ours_short:.0f}x); "
-        f"scaled to 500 m: {ivp_seconds * 500 / options.ivp_length:.1f} s"
+        f"solve_ivp DOP853 on {options.ivp_length:g} m: "
+        + compare("ours", ours_short, "solve_ivp", ivp_seconds)
+        + f"; solve_ivp scaled to 500 m: {ivp_seconds * 500 / options.ivp_length:.1f} s"
     )
     speeds = (20, 40, 60, 80, 100, 120)
-    start = time.perf_counter()
-    sizes = [len(vehicle.simulate(car, road, speed)) for speed in speeds]
-    batch = time.perf_counter() - start
+    batch = measure(lambda: [len(vehicle.simulate(car, road, v)) for v in speeds], repeats=1)
+    total = sum(batch.result)
     print(
-        f"six speeds {speeds} km/h on the 10 km road: {batch * 1e3:.0f} ms for "
-        f"{sum(sizes)} steps ({batch / sum(sizes) * 1e9:.0f} ns/step)"
+        f"six speeds {speeds} km/h on the {length / 1000:g} km road: {batch.best * 1e3:.0f} ms "
+        f"for {total} steps ({batch.best / total * 1e9:.0f} ns/step)"
     )
-    print(f"ratio lsim / simulate: {lsim_total / ours:.0f}x (target >= 50x)")
-    print(f"target simulate <= 50 ms: {'met' if ours <= 0.05 else 'NOT met'}")
+    print(compare("vehicle.simulate", ours, "scipy.signal.lsim", lsim_total) + " (target >= 50x)")
+    verdict = "met" if ours <= 0.05 else "NOT met"
+    if length != LENGTH_M:
+        verdict = f"not judged on {length / 1000:g} km"
+    print(f"target simulate <= 50 ms on 10 km: {verdict}")
 
 
 if __name__ == "__main__":
