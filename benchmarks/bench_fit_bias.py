@@ -1,6 +1,10 @@
 """Bias and coverage of rp.iso8608.fit on exact power-law roads from three generators.
 
-Run: python benchmarks/bench_fit_bias.py [--seeds 40] [--peer-venv DIR] [--no-peer]
+Run: ``python benchmarks/bench_fit_bias.py [--seeds 40] [--peer-venv DIR] [--no-peer]``;
+quick: ``python benchmarks/bench_fit_bias.py --quick`` (5 seeds, no PyPI peer,
+the requirement shown but not judged).
+
+It measures accuracy, not time: the peers are the two other generators below.
 
 Roads of 1 km at 0.1 m with Gd(n0) = 64e-6 m^3 (class B), w = 2, made by three independent
 generators, each with exact harmonic amplitudes and uniform random phases:
@@ -36,6 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
+from _harness import Table  # noqa: E402
 from bench_synthesis import DEFAULT_VENV, peer_python  # noqa: E402
 
 import roadprofile as rp  # noqa: E402
@@ -98,7 +103,10 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", type=int, default=40)
     parser.add_argument("--peer-venv", type=Path, default=DEFAULT_VENV)
     parser.add_argument("--no-peer", action="store_true", help="skip PyPI roadprofile")
+    parser.add_argument("--quick", action="store_true", help="5 seeds, no PyPI peer")
     args = parser.parse_args(argv)
+    if args.quick:
+        args.seeds, args.no_peer = 5, True
 
     generators = {
         "ours (rp.synthesize)": [ours(s) for s in range(args.seeds)],
@@ -110,17 +118,22 @@ def main(argv=None) -> int:
             print("PyPI roadprofile: not available (no venv), skipped")
         else:
             generators["PyPI roadprofile 1.0.4"] = list(peer)
-    print(
-        f"{args.seeds} roads of {LENGTH:g} m at {DX:g} m each, Gd(n0) = {GD_N0:g} m^3, "
-        f"w = {W:g}; fitted/true - 1 (standard error), 95 % interval coverage"
+    table = Table(
+        "generator", "fit", "fitted/true - 1", "(standard error)", "95 % coverage",
+        title=f"{args.seeds} roads of {LENGTH:g} m at {DX:g} m each, Gd(n0) = {GD_N0:g} m^3, "
+        f"w = {W:g}",
     )
     failed = False
     for name, roads in generators.items():
         for label, options in (("default", {}), ("fraction=None", {"fraction": None})):
             bias, error, covered = summary(roads, **options)
-            print(f"  {name:24s} {label:14s} {bias:+7.2%} ({error:.2%})  coverage {covered:.1%}")
+            table.add(name, label, f"{bias:+.2%}", f"({error:.2%})", f"{covered:.1%}")
             failed |= label == "default" and abs(bias) >= MAX_BIAS
+    table.print()
     print("requirement (default bias < 1 %):", "FAILED" if failed else "met")
+    if args.quick:
+        print(f"quick: not judged on {args.seeds} seeds (exit status 0)")
+        return 0
     return 1 if failed else 0
 
 

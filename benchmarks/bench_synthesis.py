@@ -1,11 +1,15 @@
 """Speed of rp.synthesize against the PyPI package roadprofile 1.0.4 (the direct peer).
 
-Run: python benchmarks/bench_synthesis.py [--peer-venv DIR] [--no-peer]
+Measures `rp.synthesize` of a class-B road at 0.05 m, 1 km and 10 km, by inverse FFT and by
+summed sines, best of repeated runs in this process after a warm-up. The peer,
+``RoadProfile().get_profile_by_class`` of PyPI ``roadprofile`` 1.0.4, on 1 km: its import
+name clashes with ours, so it runs in its own virtual environment (created with pip if
+missing), timed inside the subprocess. Requirements checked: the 10 km road in at most
+30 ms, and at least 1000x the peer's speed at 1 km. Exit status 1 if one is not met.
 
-The peer's import name clashes with ours, so it runs in its own virtual environment
-(created with pip if missing), timed inside the subprocess. Requirements checked: a 10 km
-class-B road at 0.05 m in at most 30 ms, and at least 1000x the peer's speed at 1 km.
-Exit status 1 if a requirement is not met.
+Run: ``python benchmarks/bench_synthesis.py [--peer-venv DIR] [--no-peer] [--peer-repeat 3]``;
+quick: ``python benchmarks/bench_synthesis.py --quick`` (no peer, 3 runs of each,
+requirements shown but not judged).
 """
 
 from __future__ import annotations
@@ -15,11 +19,12 @@ import os
 import subprocess
 import sys
 import tempfile
-import timeit
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
+
+from _harness import Table, compare, format_time, measure  # noqa: E402
 
 import roadprofile as rp  # noqa: E402
 
@@ -41,11 +46,6 @@ for _ in range({repeat}):
     best = min(best, time.perf_counter() - t0)
 print(len(road.x), best)
 """
-
-
-def best_of(function, repeat: int, number: int = 1) -> float:
-    """Best time of one call [s] over `repeat` rounds of `number` calls."""
-    return min(timeit.repeat(function, number=number, repeat=repeat)) / number
 
 
 def peer_python(venv: Path) -> Path | None:
@@ -82,23 +82,39 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--peer-venv", type=Path, default=DEFAULT_VENV)
     parser.add_argument("--no-peer", action="store_true", help="time ours only")
     parser.add_argument("--peer-repeat", type=int, default=3)
+    parser.add_argument("--quick", action="store_true", help="no peer, 3 runs of each")
     args = parser.parse_args(argv)
+    if args.quick:
+        args.no_peer = True
 
     def road(length: float, method: str = "ifft"):
         return rp.synthesize("B", length=length, dx=0.05, seed=1, method=method)
 
+    def runs(count: int) -> int:
+        return min(count, 3) if args.quick else count
+
     road(1000.0), road(10_000.0)  # warm up (imports, FFT plans)
-    ours_1km = best_of(lambda: road(1000.0), repeat=50)
-    ours_10km = best_of(lambda: road(10_000.0), repeat=20)
-    sines_1km = best_of(lambda: road(1000.0, "sines"), repeat=5)
-    print("roadprofile-lab rp.synthesize, class B, dx = 0.05 m (best of several runs)")
-    print(f"  1 km  (20,001 samples),  ifft : {ours_1km * 1e3:9.3f} ms")
-    print(f"  1 km  (20,001 samples),  sines: {sines_1km * 1e3:9.3f} ms")
-    print(f"  10 km (200,001 samples), ifft : {ours_10km * 1e3:9.3f} ms   (limit 30 ms)")
+    ifft_1km = measure(road, 1000.0, repeats=runs(50))
+    ifft_10km = measure(road, 10_000.0, repeats=runs(20))
+    sines = measure(road, 1000.0, "sines", repeats=runs(5))
+    ours_1km, ours_10km, sines_1km = ifft_1km.best, ifft_10km.best, sines.best
+    table = Table(
+        "case", "best", "median", "runs",
+        title="roadprofile-lab rp.synthesize, class B, dx = 0.05 m",
+    )
+    for name, timing in (
+        ("1 km  (20,001 samples),  ifft", ifft_1km),
+        ("1 km  (20,001 samples),  sines", sines),
+        ("10 km (200,001 samples), ifft (limit 30 ms)", ifft_10km),
+    ):
+        table.add(name, format_time(timing.best), format_time(timing.median), len(timing.wall))
+    table.print()
     ok = ours_10km <= MAX_10KM_S
     if not ok:
         print(f"  FAIL: 10 km takes {ours_10km * 1e3:.1f} ms > {MAX_10KM_S * 1e3:.0f} ms")
-
+    if args.quick:
+        print("quick: requirements not judged (exit status 0)")
+        return 0
     if args.no_peer:
         return 0 if ok else 1
     python = peer_python(args.peer_venv)
@@ -110,8 +126,8 @@ def main(argv: list[str] | None = None) -> int:
     print(f"peer {PEER} RoadProfile.get_profile_by_class, class B, dx = 0.05 m")
     best = f"best of {args.peer_repeat}"
     print(f"  1 km  ({samples:,} samples):         {peer_1km * 1e3:9.1f} ms ({best})")
-    print(f"ratio at 1 km (peer / ours, ifft): {ratio:,.0f}x   (required >= 1000x)")
-    print(f"ratio at 1 km (peer / ours, sines): {peer_1km / sines_1km:,.0f}x")
+    print(f"at 1 km: {compare('ours (ifft)', ours_1km, 'peer', peer_1km)} (required >= 1000x)")
+    print("at 1 km: " + compare("ours (sines)", sines_1km, "peer", peer_1km))
     if ratio < MIN_RATIO:
         print(f"  FAIL: {ratio:.0f}x < {MIN_RATIO:.0f}x")
         ok = False
