@@ -423,6 +423,7 @@ def timing_table(
     cpu: bool = False,
     median: bool = True,
     extra: dict[str, Callable[[str, Timing], Any]] | None = None,
+    peer_label: str | None = None,
 ) -> Table:
     """A `Table` of timings: best, median, [CPU], time / peer's, [peak RSS].
 
@@ -441,6 +442,8 @@ def timing_table(
         Add the median wall time.
     extra : dict of str to callable, optional
         More columns: header -> ``cell(name, timing)``.
+    peer_label : str, optional
+        A short name of the peer for the ratio column's header (default: `peer`).
 
     Returns
     -------
@@ -449,7 +452,7 @@ def timing_table(
     """
     columns = ["case", "best"] + ["median"] * median + ["best CPU"] * cpu
     if peer is not None:
-        columns.append(f"x {peer}" + " (CPU)" * cpu)
+        columns.append(f"x {peer_label or peer}" + " (CPU)" * cpu)
     with_rss = any(t.rss_mb is not None for t in timings.values())
     columns += ["peak RSS"] * with_rss
     extra = extra or {}

@@ -1,33 +1,35 @@
 """Benchmark: two correlated tracks and Laplace roads against one Gaussian track.
 
-Run: ``python benchmarks/bench_tracks.py [--length M] [--dx M] [--repeats R]``
+Run: ``python benchmarks/bench_tracks.py [--length M] [--dx M] [--rounds R]``; quick:
+``python benchmarks/bench_tracks.py --quick`` (1 km, 3 rounds, the requirements shown but
+not judged).
 
-Requirements (issue 11): two correlated tracks (`rp.synthesize_tracks`, isotropic
-coherence) of 10 km at 0.05 m in at most 2x the time of one track (`rp.synthesize`, the
-same class and grid); the Laplace road (`rp.synthesize(..., distribution="laplace")`) in at
-most 3x. The comparison needs no package from PyPI: the peers are our own single track and
-the shortest numpy/scipy code for the same 2x2 cross-spectral matrix (complex Gaussian
-coefficients through its Cholesky factor, two inverse FFTs: random amplitudes, so each
-track's PSD holds on average only), written here.
+Measures the time and peak RSS of making roads. Requirements (issue 11): two correlated
+tracks (`rp.synthesize_tracks`, isotropic coherence) of 10 km at 0.05 m in at most 2x the
+time of one track (`rp.synthesize`, the same class and grid); the Laplace road
+(`rp.synthesize(..., distribution="laplace")`) in at most 3x. The comparison needs no
+package from PyPI: the peers are our own single track and the shortest numpy/scipy code for
+the same 2x2 cross-spectral matrix (complex Gaussian coefficients through its Cholesky
+factor, two inverse FFTs: random amplitudes, so each track's PSD holds on average only),
+written here.
 
 The machine this runs on may be shared, so the cases are timed round-robin in one
 process (``--rounds`` rounds, every case once per round, after a warm-up call), by wall
 clock and by CPU time (``time.process_time``); the best of the rounds is printed for
 both, and the requirements are judged on the CPU times (on a loaded machine the wall
-time of the longer case is preempted more often). The peak RSS of each case is the
-``VmHWM`` (``/proc/self/status``) of a fresh subprocess that makes the road once, next to
-that of a subprocess that imports and makes nothing. Exit status 1 if a requirement is
-not met.
+time of the longer case is preempted more often). The peak RSS of each case is the own
+``VmHWM`` of a fresh subprocess that makes the road once, next to that of a subprocess
+that imports and makes nothing. Exit status 1 if a requirement is not met.
 """
 
 from __future__ import annotations
 
 import argparse
-import os
-import subprocess
 import sys
 import time
 from pathlib import Path
+
+from _harness import child_report, measure_child, round_robin, timing_table
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMITS = {"tracks": 2.0, "laplace": 3.0}
@@ -84,32 +86,11 @@ def _calls(length: float, dx: float) -> dict:
 
 
 def _child(kind: str, length: float, dx: float) -> None:
-    """In a fresh process: make the road once, print the peak RSS [kB]."""
-    _calls(length, dx)[kind]()
-    status = Path("/proc/self/status").read_text()
-    print(int(next(x for x in status.splitlines() if x.startswith("VmHWM")).split()[1]))
-
-
-def peak_rss(kind: str, length: float, dx: float) -> float:
-    """Peak RSS [MB] of a fresh process making one road of the case."""
-    command = [sys.executable, __file__, "--child", kind, str(length), str(dx)]
-    out = subprocess.run(command, check=True, capture_output=True, text=True, env=os.environ)
-    return int(out.stdout.split()[-1]) / 1024
-
-
-def timings(length: float, dx: float, rounds: int) -> dict[str, tuple[float, float]]:
-    """Best (wall, CPU) seconds of each case over `rounds` round-robin rounds."""
-    calls = _calls(length, dx)
-    for call in calls.values():
-        call()  # warm up: imports, FFT plans
-    best = {kind: [float("inf"), float("inf")] for kind in calls}
-    for _ in range(rounds):
-        for kind, call in calls.items():
-            wall, cpu = time.perf_counter(), time.process_time()
-            call()
-            wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
-            best[kind] = [min(best[kind][0], wall), min(best[kind][1], cpu)]
-    return {kind: (wall, cpu) for kind, (wall, cpu) in best.items()}
+    """In a fresh process: make the road once, report its time and peak RSS."""
+    call = _calls(length, dx)[kind]
+    wall, cpu = time.perf_counter(), time.process_time()
+    call()
+    child_report(time.perf_counter() - wall, time.process_time() - cpu)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -117,6 +98,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--length", type=float, default=10_000.0)
     parser.add_argument("--dx", type=float, default=0.05)
     parser.add_argument("--rounds", type=int, default=30)
+    parser.add_argument("--quick", action="store_true", help="1 km, 3 rounds")
     parser.add_argument("--child", nargs=3, help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     if args.child:
@@ -124,34 +106,37 @@ def main(argv: list[str] | None = None) -> int:
         _child(kind, float(length), float(dx))
         return 0
 
+    if args.quick:
+        args.length, args.rounds = 1000.0, 3
     samples = int(args.length / args.dx) + 1
     print(
         f"class B, {args.length / 1000:g} km at dx = {args.dx:g} m ({samples:,} samples), "
         f"best of {args.rounds} round-robin rounds; peak RSS of a fresh process each"
     )
-    times = timings(args.length, args.dx, args.rounds)
-    rss = {kind: peak_rss(kind, args.length, args.dx) for kind in CASES}
-    wall_one, cpu_one = times["one"]
-    print(f"{'case':<58} {'wall':>9} {'CPU':>9} {'x one (CPU)':>12} {'peak RSS':>9}")
-    for kind in CASES:
-        wall, cpu = times[kind]
-        ratio = "" if kind == "baseline" else f"{cpu / cpu_one:11.2f}x"
-        print(
-            f"{CASES[kind]:<58} {wall * 1e3:6.1f} ms {cpu * 1e3:6.1f} ms {ratio:>12} "
-            f"{rss[kind]:6.1f} MB"
-        )
+    times = round_robin(_calls(args.length, args.dx), args.rounds)  # warm-up: FFT plans
+    for kind, timing in times.items():
+        child = [sys.executable, __file__, "--child", kind, str(args.length), str(args.dx)]
+        rss = measure_child(child, repeats=1)
+        timing.rss_mb, timing.rss_source = rss.rss_mb, rss.rss_source
+    timing_table(
+        {CASES[kind]: timing for kind, timing in times.items()}, CASES["one"], cpu=True,
+        median=False, peer_label="one",
+    ).print()
     ok = True
     for kind, limit in LIMITS.items():
-        cpu_ratio = times[kind][1] / cpu_one
-        wall_ratio = times[kind][0] / wall_one
+        cpu_ratio = times[kind].best_cpu / times["one"].best_cpu
+        wall_ratio = times[kind].best / times["one"].best
         verdict = "ok" if cpu_ratio <= limit else "FAIL"
         print(
             f"requirement: {CASES[kind]} <= {limit:g}x one track: {cpu_ratio:.2f}x CPU "
             f"({wall_ratio:.2f}x wall) {verdict}"
         )
         ok &= cpu_ratio <= limit
-    peer = times["numpy-cholesky"][1]
-    print(f"two tracks / the numpy Cholesky peer (CPU): {times['tracks'][1] / peer:.2f}x")
+    peer = times["numpy-cholesky"].best_cpu
+    print(f"two tracks / the numpy Cholesky peer (CPU): {times['tracks'].best_cpu / peer:.2f}x")
+    if args.quick:
+        print("quick: not judged (exit status 0)")
+        return 0
     return 0 if ok else 1
 
 
