@@ -3,8 +3,8 @@
 Makes, in a temporary directory, a 4,000,000-sample profile written by `rp.write` as CSV, as
 ERD (one channel, and LEFT/RIGHT two channels), as OpenCRG (LDFI text, as `rp.write` writes
 it) and as OpenCRG KDBI (big-endian float64, the same header). Each read runs in a fresh
-subprocess, best of ``--repeats``; its peak RSS is the child's ``VmHWM`` (``/proc/self/status``;
-``ru_maxrss`` of a child counts the parent's RSS at the fork).
+subprocess, best of ``--repeats``; its peak RSS is the child's own ``VmHWM`` (``ru_maxrss``
+of a child counts the parent's RSS at the spawn).
 The peers read the same bytes:
 
 - CSV: ``pandas.read_csv(engine="c")`` on the file, skipping the comment lines;
@@ -27,9 +27,10 @@ interpreter (the RSS of a child that imports roadprofile, numpy and pandas and r
 nothing). The children import roadprofile.io before the clock starts, as the peers' numpy
 and pandas are imported (the start-up of the command is ``bench_startup.py``'s); each row
 gives the wall time and, less disturbed by other work on a shared machine, the CPU time.
-Run: ``python benchmarks/bench_io.py [--rows N] [--repeats R]`` (default 5: on a virtual
-machine one read in a fresh process can take up to twice its best, ours and the peers'
-alike, in the first touch of memory described below).
+Run: ``python benchmarks/bench_io.py [--rows N] [--repeats R] [--only csv,erd,...]``
+(default 5 repeats: on a virtual machine one read in a fresh process can take up to twice
+its best, ours and the peers' alike, in the first touch of memory described below); quick:
+``python benchmarks/bench_io.py --quick`` (20,000 rows, one run of each).
 
 On a virtual machine whose host reclaims the guest's free memory (free page reporting, as
 Firecracker does), the first touch of fresh memory is slow, and slower still for the
@@ -41,21 +42,20 @@ the more fresh memory they touch (ours and the peers' alike). ``NUMPY_MADVISE_HU
 from __future__ import annotations
 
 import argparse
-import os
-import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
+from _harness import child_report, measure, measure_child
 
 ROWS = 4_000_000
 DX = 0.25
 
 
 def _child(argv: list[str]) -> None:
-    """In a fresh process: run one read, print its wall time."""
+    """In a fresh process: run one read, report its wall and CPU time and peak RSS."""
     kind, path, *rest = argv
     import pandas as pd
 
@@ -89,45 +89,23 @@ def _child(argv: list[str]) -> None:
         np.fromfile(path, dtype=">f8", offset=int(rest[0])).astype(np.float64)
     else:
         raise SystemExit(f"unknown child {kind}")
-    elapsed, cpu = time.perf_counter() - start, time.process_time() - cpu
-    # the peak RSS of this process since its exec (ru_maxrss of a child would include the
-    # parent's RSS at the fork)
-    status = Path("/proc/self/status").read_text()
-    peak = next(line for line in status.splitlines() if line.startswith("VmHWM"))
-    peak_kb = int(peak.split()[1])
-    print(elapsed, cpu, peak_kb)
+    # the peak RSS is this process's own VmHWM (its ru_maxrss would count the parent's)
+    child_report(time.perf_counter() - start, time.process_time() - cpu)
 
 
 def run(args: list[str], repeats: int) -> tuple[float, float, float]:
-    """(best wall time [s], best CPU time [s], peak RSS [MB]) of a child, best of `repeats`.
+    """(best wall time [s], best CPU time [s], peak RSS [MiB]) of a child, best of `repeats`.
 
     The CPU time (user and system, of the child alone) is less disturbed than the wall time
     by other work on a shared machine.
     """
-    env = {**os.environ, "PYTHONPATH": os.pathsep.join(sys.path)}
-    best_t, best_cpu, best_rss = np.inf, np.inf, np.inf
-    for _ in range(repeats):
-        process = subprocess.Popen(
-            [sys.executable, __file__, "--child", *args], stdout=subprocess.PIPE, env=env
-        )
-        out = process.stdout.read()
-        status = process.wait()
-        process.stdout.close()
-        if status:
-            raise SystemExit(f"child {args} failed ({status})")
-        elapsed, cpu, peak_kb = out.decode().split()[-3:]
-        best_t, best_cpu = min(best_t, float(elapsed)), min(best_cpu, float(cpu))
-        best_rss = min(best_rss, int(peak_kb) / 1024)
-    return best_t, best_cpu, best_rss
+    timing = measure_child([sys.executable, __file__, "--child", *args], repeats=repeats)
+    return timing.best, timing.best_cpu, timing.rss_mb
 
 
 def best_of(repeats: int, function) -> float:
-    best = np.inf
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
+    """Best wall time [s] of `function()` in this process."""
+    return measure(function, repeats=repeats).best
 
 
 def header_lines(path: Path, marker: bytes) -> int:
@@ -158,11 +136,14 @@ def kdbi(text_path: Path, path: Path, columns: list[np.ndarray]) -> int:
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser()
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, default=ROWS)
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--only", default="", help="comma-separated cases (csv,erd,erd2,crg,kdbi)")
+    parser.add_argument("--quick", action="store_true", help="20,000 rows, one run of each")
     options = parser.parse_args()
+    if options.quick:
+        options.rows, options.repeats = 20_000, 1
     import pandas as pd
 
     import roadprofile as rp
@@ -179,7 +160,9 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as tmp:
         root = Path(tmp)
         base_rss = run(["baseline", "-"], 1)[2]
-        print(f"{n} rows; interpreter (roadprofile, numpy, pandas imported): {base_rss:.0f} MB")
+        print(f"{n} rows; interpreter (roadprofile, numpy, pandas imported): {base_rss:.0f} MiB")
+        print("times: best of fresh processes (reads), of calls here (writes); peak RSS: each "
+              "fresh process's own VmHWM")
         print(
             f"{'case':8} {'read s':>7} {'peer s':>7} {'ratio':>6} {'cpu s':>6} {'peer':>6} "
             f"{'ratio':>6} {'RSS MB':>7} {'arrays MB':>9} {'(RSS-base)/arrays':>18} | "
