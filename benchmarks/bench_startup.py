@@ -2,9 +2,10 @@
 
 Times ``import roadprofile``, ``import vehicle``, ``roadprofile --help``, ``roadprofile
 analyze`` (the bundled walking-profiler passes) and ``roadprofile iri`` (its first pass),
-each run N times in a new subprocess; prints the best wall time, the best CPU time
-(user + system of the child: less sensitive than wall to other load on a shared machine)
-and the peak RSS of the child. Goal (issue 10): ``roadprofile analyze`` at most 1.0 s wall.
+each run N times in a new subprocess; prints the best and median wall time, the best CPU
+time (user + system of the child: less sensitive than wall to other load on a shared
+machine) and the peak RSS of the child (its ``ru_maxrss``, which also counts this small
+parent's RSS at the spawn). Goal (issue 10): ``roadprofile analyze`` at most 1.0 s wall.
 
 The floor: fresh interpreters importing only the third-party modules ``analyze`` needs
 (numpy, pandas with pyarrow, scipy.interpolate/optimize/signal/stats, the statsmodels
@@ -16,7 +17,8 @@ Bytecode: the children write and reuse ``.pyc`` files in a cache of their own
 (``PYTHONPYCACHEPREFIX`` in a temporary directory, ``PYTHONDONTWRITEBYTECODE`` unset), as
 an installed package has them; a first untimed run of each case fills it.
 
-Run: ``python benchmarks/bench_startup.py [--repeats 7] [--src DIR]``. ``--src`` times
+Run: ``python benchmarks/bench_startup.py [--repeats 7] [--src DIR]``; quick:
+``python benchmarks/bench_startup.py --quick`` (one run of each). ``--src`` times
 another checkout's ``src`` (e.g. ``git archive`` of an older commit) with the same
 interpreter, for a before/after under the same load; the cases alternate run by run.
 """
@@ -30,9 +32,10 @@ import statistics
 import subprocess
 import sys
 import tempfile
-import time
 from collections import defaultdict
 from pathlib import Path
+
+from _harness import RSS_CHILD_MAXRSS, run_child
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 GOAL_ANALYZE_S = 1.0
@@ -111,16 +114,8 @@ def breakdown_lines(totals: dict[str, float], shown: int = 4) -> list[str]:
 
 def run_once(argv: list[str], src: Path) -> tuple[float, float, int]:
     """(wall s, child CPU s, child peak RSS in MiB) of ``python ARGV`` with ``src`` first."""
-    env = environment(src)
-    start = time.perf_counter()
-    pid = subprocess.Popen(
-        [sys.executable, *argv], env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    ).pid
-    _, status, usage = os.wait4(pid, 0)
-    wall = time.perf_counter() - start
-    if os.waitstatus_to_exitcode(status) != 0:
-        raise SystemExit(f"python {' '.join(argv)} failed (status {status})")
-    return wall, usage.ru_utime + usage.ru_stime, usage.ru_maxrss // 1024
+    run = run_child([sys.executable, *argv], env=environment(src), stderr=subprocess.DEVNULL)
+    return run.wall, run.cpu, int(run.maxrss_mb)
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -133,7 +128,10 @@ def main(argv: list[str] | None = None) -> int:
         default=[],
         help="another src directory to time alongside this one",
     )
+    parser.add_argument("--quick", action="store_true", help="one run of each")
     args = parser.parse_args(argv)
+    if args.quick:
+        args.repeats = 1
     sources = [SRC, *args.src]
 
     def argv_of(s: int, name: str) -> list[str]:
@@ -170,6 +168,7 @@ def main(argv: list[str] | None = None) -> int:
                 f"{min(r[1] for r in found):7.3f}{max(r[2] for r in found):8d}"
             )
         print(f"{name:34s}{row}")
+    print(f"RSS MiB: {RSS_CHILD_MAXRSS}")
     analyze = [r[0] for r in runs[(0, "roadprofile analyze")]]
     floor = [r[0] for r in runs[(0, "floor: imports of analyze")]]
     verdict = "met" if min(analyze) <= GOAL_ANALYZE_S else "NOT met"
