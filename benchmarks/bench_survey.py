@@ -18,22 +18,24 @@ workers' imports, is printed), and it is closed after the timing. Peak RSS: this
 the largest pool worker, the largest dask worker.
 
 Goals (issue 10): at most 15 s with 2 workers, at least 1.6x from 1 to 2 workers, dask
-within 1.3x of the process pool. Run: ``python benchmarks/bench_survey.py [--repeats 3]``.
+within 1.3x of the process pool. Run: ``python benchmarks/bench_survey.py [--repeats 3]
+[--files 500]``; quick: ``python benchmarks/bench_survey.py --quick`` (20 files in a folder
+of their own, one run of each).
 """
 
 from __future__ import annotations
 
 import argparse
 import os
-import resource
-import statistics
 import sys
 import tempfile
 import time
 import warnings
 from pathlib import Path
 
+import _harness
 import numpy as np
+from _harness import Table, Timing, cpu_seconds, peak_rss_mb
 
 import roadprofile as rp
 from roadprofile.surveying import DASK_WORKER_CONFIG, survey_files, unpack
@@ -48,9 +50,15 @@ FOLDER = Path(tempfile.gettempdir()) / "roadprofile-bench-survey"
 OPTIONS = {"segment_length": 100.0, "class_window": 1000.0}  # rp.survey's defaults
 
 
-def network(folder: Path = FOLDER) -> list[Path]:
-    """The 500 files (made once, then reused)."""
-    paths = [folder / f"run_{i:03d}.erd" for i in range(FILES)]
+def folder_of(files: int) -> Path:
+    """Where the network of `files` files is kept (each size in a folder of its own)."""
+    return FOLDER if files == FILES else FOLDER.with_name(f"{FOLDER.name}-{files}")
+
+
+def network(files: int = FILES) -> list[Path]:
+    """The files (made once, then reused)."""
+    folder = folder_of(files)
+    paths = [folder / f"run_{i:03d}.erd" for i in range(files)]
     if all(p.exists() for p in paths):
         return paths
     folder.mkdir(parents=True, exist_ok=True)
@@ -70,29 +78,27 @@ def network(folder: Path = FOLDER) -> list[Path]:
     return paths
 
 
-def _usage(who=resource.RUSAGE_SELF) -> tuple[float, float]:
-    """(user + system CPU [s], peak RSS [MB]) of `who`."""
-    u = resource.getrusage(who)
-    rss = u.ru_maxrss / (1024 * 1024 if sys.platform == "darwin" else 1024)
-    return u.ru_utime + u.ru_stime, rss
+def _usage(who: str = "self") -> tuple[float, float]:
+    """(user + system CPU [s], peak RSS [MiB]) of this process or its children."""
+    return cpu_seconds(who), peak_rss_mb(who)
 
 
 class Pool:
     """`rp.survey` on `workers` processes of the default pool (1: in this process)."""
 
-    def __init__(self, workers: int):
-        self.workers = workers
+    def __init__(self, workers: int, folder: Path):
+        self.workers, self.folder = workers, folder
         self.label = (
             "1 worker (in-process)" if workers == 1 else f"{workers} workers (process pool)"
         )
         self.rss = 0.0
 
     def __call__(self):
-        (own0, _), (kids0, _) = _usage(), _usage(resource.RUSAGE_CHILDREN)
+        (own0, _), (kids0, _) = _usage(), _usage("children")
         start = time.perf_counter()
-        table = rp.survey(FOLDER, workers=self.workers)
+        table = rp.survey(self.folder, workers=self.workers)
         wall = time.perf_counter() - start
-        (own1, _), (kids1, rss) = _usage(), _usage(resource.RUSAGE_CHILDREN)
+        (own1, _), (kids1, rss) = _usage(), _usage("children")
         self.rss = max(self.rss, rss) if self.workers > 1 else 0.0
         return wall, kids1 - kids0, own1 - own0, table
 
@@ -102,14 +108,16 @@ class Dask:
     and warmed before the timing and closed after it (an idle cluster takes CPU from the
     other configurations)."""
 
-    def __init__(self, label: str, config: dict):
-        self.label, self.config = label, config
+    def __init__(self, label: str, config: dict, folder: Path):
+        self.label, self.config, self.folder = label, config, folder
         self.rss, self.warm_up = 0.0, []
 
     def __call__(self):
+        import cloudpickle
         import dask
         from distributed import Client, LocalCluster
 
+        cloudpickle.register_pickle_by_value(_harness)  # the workers cannot import it
         environ = dict(os.environ)
         with dask.config.set(self.config):
             cluster = LocalCluster(
@@ -123,14 +131,15 @@ class Dask:
         with cluster, Client(cluster) as client:
             start = time.perf_counter()
             # a running cluster has its imports done: each worker surveys one file, untimed
-            warm = client.run(survey_files, [(str(network()[0]), OPTIONS)])
+            first = sorted(self.folder.glob("*.erd"))[0]
+            warm = client.run(survey_files, [(str(first), OPTIONS)])
             self.warm_up.append(time.perf_counter() - start)
             if any(row["error"] for batch in warm.values() for row in unpack(batch)[0]):
                 raise SystemExit(f"{self.label}: the warm-up failed: {warm}")
             before = client.run(_usage)
             own0, _ = _usage()
             start = time.perf_counter()
-            table = rp.survey(FOLDER, executor=client)
+            table = rp.survey(self.folder, executor=client)
             wall = time.perf_counter() - start
             after = client.run(_usage)
             own1, _ = _usage()
@@ -142,58 +151,70 @@ class Dask:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="runs of each configuration")
+    parser.add_argument("--files", type=int, default=FILES, help="ERD files of 2 km")
+    parser.add_argument("--quick", action="store_true", help="20 files, one run of each")
     args = parser.parse_args(argv)
+    if args.quick:
+        args.files, args.repeats = 20, 1
     start = time.perf_counter()
-    paths = network()
+    paths = network(args.files)
+    folder = folder_of(args.files)
     print(f"Network: {len(paths)} ERD files of {FILE_M / 1000:g} km, two tracks at {DX_M} m "
-          f"({len(paths) * FILE_M / 1000:g} km) in {FOLDER} (ready in "
+          f"({len(paths) * FILE_M / 1000:g} km) in {folder} (ready in "
           f"{time.perf_counter() - start:.1f} s); {os.cpu_count()} cores on this machine")
     rp.survey(paths[:2], workers=1)  # this process's imports, before any timing
-    tuned = Dask("2 dask workers, DASK_WORKER_CONFIG", DASK_WORKER_CONFIG)
-    stock = Dask("2 dask workers, stock settings", {})
-    one, two = Pool(1), Pool(2)
+    tuned = Dask("2 dask workers, DASK_WORKER_CONFIG", DASK_WORKER_CONFIG, folder)
+    stock = Dask("2 dask workers, stock settings", {}, folder)
+    one, two = Pool(1, folder), Pool(2, folder)
     configurations = [one, two, tuned, stock]
-    runs: dict[str, list[tuple[float, float, float]]] = {c.label: [] for c in configurations}
+    # per configuration: the wall times, and the CPU times of its workers and of this process
+    runs = {c.label: (Timing(), Timing()) for c in configurations}
     tables = {}
     load = [os.getloadavg()[0]]
     for _ in range(args.repeats):
         for configuration in configurations:
             wall, workers_cpu, own_cpu, table = configuration()
-            runs[configuration.label].append((wall, workers_cpu, own_cpu))
+            workers, here = runs[configuration.label]
+            workers.wall.append(wall)
+            workers.cpu.append(workers_cpu)
+            here.cpu.append(own_cpu)
             tables.setdefault(configuration.label, table)
         load.append(os.getloadavg()[0])
     reference = tables[one.label]
     same = all(reference.equals(t) for t in tables.values())
 
     def best(c):
-        return min(r[0] for r in runs[c.label])
+        return runs[c.label][0].best
 
     def median(c):
-        return statistics.median(r[0] for r in runs[c.label])
+        return runs[c.label][0].median
 
-    print(f"\n{args.repeats} runs of each, alternating; load average (1 min) "
-          f"{min(load):.1f}-{max(load):.1f} on {os.cpu_count()} CPUs")
-    print(f"{'configuration':<36}{'best s':>8}{'median s':>10}{'spread':>8}"
-          f"{'CPU workers s':>15}{'CPU here s':>12}")
+    results = Table(
+        "configuration", "best s", "median s", "spread", "CPU workers s", "CPU here s",
+        title=f"\n{args.repeats} runs of each, alternating; load average (1 min) "
+        f"{min(load):.1f}-{max(load):.1f} on {os.cpu_count()} CPUs",
+    )
     for c in configurations:
-        walls = [r[0] for r in runs[c.label]]
-        cpu = statistics.median(r[1] for r in runs[c.label])
-        here = statistics.median(r[2] for r in runs[c.label])
-        spread = (max(walls) - min(walls)) / min(walls)
-        print(f"{c.label:<36}{best(c):>8.2f}{median(c):>10.2f}{spread:>7.0%}"
-              f"{cpu if c is not one else here:>15.2f}{here:>12.2f}")
+        timing, here = runs[c.label]
+        cpu = here.median_cpu if c is one else timing.median_cpu
+        results.add(c.label, f"{best(c):.2f}", f"{median(c):.2f}", f"{timing.spread:.0%}",
+                    f"{cpu:.2f}", f"{here.median_cpu:.2f}")
+    results.note("CPU: medians")
+    results.print()
     print(f"\nrows: {len(reference)}; the tables identical: {same}")
     print(f"speed-up 1 -> 2 workers: {best(one) / best(two):.2f}x best, "
           f"{median(one) / median(two):.2f}x median (goal >= {GOAL_SPEED_UP}x)")
     for c in (tuned, stock):
         print(f"dask / process pool ({c.label[15:]}): {best(c) / best(two):.2f}x best, "
               f"{median(c) / median(two):.2f}x median (goal <= {GOAL_DASK}x)")
-    print(f"2 workers: {best(two):.2f} s best (goal <= {GOAL_S:g} s)")
+    print(f"2 workers: {best(two):.2f} s best (goal <= {GOAL_S:g} s"
+          f"{'' if args.files == FILES else f', for {FILES} files: not judged'})")
     print(f"dask warm-up, untimed (the workers' imports and one file): "
           f"{min(tuned.warm_up + stock.warm_up):.2f}-{max(tuned.warm_up + stock.warm_up):.2f} s")
     print(f"per file on one worker: {1000 * best(one) / len(paths):.0f} ms")
-    print(f"peak RSS: this process {_usage()[1]:.0f} MB, largest pool worker {two.rss:.0f} MB, "
-          f"largest dask worker {max(tuned.rss, stock.rss):.0f} MB")
+    dask_rss = max(tuned.rss, stock.rss)
+    print(f"peak RSS (getrusage high-water marks): this process {_usage()[1]:.0f} MiB, largest "
+          f"pool worker {two.rss:.0f} MiB, largest dask worker {dask_rss:.0f} MiB")
     return 0
 
 
