@@ -28,6 +28,7 @@ the package, and the start-up benchmark measures the package alone.
 
 from __future__ import annotations
 
+import argparse
 import json
 import os
 import statistics
@@ -82,20 +83,37 @@ class Timing:
         """The median wall time [s]."""
         return statistics.median(self.wall)
 
-    @property
-    def best_cpu(self) -> float:
-        """The shortest CPU time [s]."""
-        return min(self.cpu)
-
-    @property
-    def median_cpu(self) -> float:
-        """The median CPU time [s]."""
-        return statistics.median(self.cpu)
+    best_cpu = property(lambda self: min(self.cpu), doc="The shortest CPU time [s].")
+    median_cpu = property(lambda self: statistics.median(self.cpu), doc="The median CPU time [s].")
 
     @property
     def spread(self) -> float:
         """(slowest - fastest) / fastest wall time: how disturbed the runs were."""
         return (max(self.wall) - self.best) / self.best
+
+
+def parse_args(
+    parser: argparse.ArgumentParser, argv: Sequence[str] | None, help: str, **quick: Any
+) -> argparse.Namespace:
+    """Add ``--quick`` to `parser` and parse `argv`; ``--quick`` sets the options `quick`.
+
+    Parameters
+    ----------
+    parser : argparse.ArgumentParser
+        The benchmark's options.
+    argv : sequence of str or None
+        The command line (None: ``sys.argv[1:]``).
+    help : str
+        What ``--quick`` runs, for ``--help``.
+    **quick
+        Option name -> its value in the quick mode (small sizes, few runs).
+    """
+    parser.add_argument("--quick", action="store_true", help=help)
+    args = parser.parse_args(argv)
+    if args.quick:
+        for name, value in quick.items():
+            setattr(args, name, value)
+    return args
 
 
 def measure(

@@ -20,7 +20,7 @@ import importlib
 import warnings
 
 import numpy as np
-from _harness import RSS_SELF, format_time, measure, peak_rss_mb, timing_table
+from _harness import RSS_SELF, format_time, measure, parse_args, peak_rss_mb, timing_table
 
 import roadprofile as rp
 
@@ -57,10 +57,7 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length", type=float, default=LENGTH_M, help="the long road [m]")
     parser.add_argument("--peer-length", type=float, default=4000.0, help="peers' road [m]")
-    parser.add_argument("--quick", action="store_true", help="4 km; peers on 400 m")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.length, args.peer_length = 4000.0, 400.0
+    args = parse_args(parser, argv, "4 km; peers on 400 m", length=4000.0, peer_length=400.0)
     length = args.length
     print(f"Continuous IRI, base length {BASE_M} m, dx = {DX_M} m; best of repeated runs\n")
     at_import = peak_rss_mb()

@@ -40,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _harness import Table  # noqa: E402
+from _harness import Table, parse_args  # noqa: E402
 from bench_synthesis import DEFAULT_VENV, peer_python  # noqa: E402
 
 import roadprofile as rp  # noqa: E402
@@ -103,10 +103,7 @@ def main(argv=None) -> int:
     parser.add_argument("--seeds", type=int, default=40)
     parser.add_argument("--peer-venv", type=Path, default=DEFAULT_VENV)
     parser.add_argument("--no-peer", action="store_true", help="skip PyPI roadprofile")
-    parser.add_argument("--quick", action="store_true", help="5 seeds, no PyPI peer")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.seeds, args.no_peer = 5, True
+    args = parse_args(parser, argv, "5 seeds, no PyPI peer", seeds=5, no_peer=True)
 
     generators = {
         "ours (rp.synthesize)": [ours(s) for s in range(args.seeds)],

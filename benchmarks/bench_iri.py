@@ -18,7 +18,7 @@ import importlib
 import warnings
 
 import numpy as np
-from _harness import measure, timing_table
+from _harness import measure, parse_args, timing_table
 from scipy import signal
 
 import roadprofile as rp
@@ -85,10 +85,9 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--length", type=float, default=LENGTH_M, help="road length [m]")
     parser.add_argument("--accuracy-length", type=float, default=300.0, help="[m]")
-    parser.add_argument("--quick", action="store_true", help="1 km; accuracy road 100 m")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.length, args.accuracy_length = 1000.0, 100.0
+    args = parse_args(
+        parser, argv, "1 km; accuracy road 100 m", length=1000.0, accuracy_length=100.0
+    )
 
     print(f"IRI of a {args.length / 1000:g} km road; best of repeated runs, one process\n")
     for dx in SPACINGS_M:

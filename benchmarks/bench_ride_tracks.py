@@ -22,7 +22,7 @@ import time
 import tracemalloc
 
 import numpy as np
-from _harness import RSS_SELF, compare, measure, peak_rss_mb
+from _harness import RSS_SELF, compare, measure, parse_args, peak_rss_mb
 from scipy import signal
 
 import roadprofile as rp
@@ -64,10 +64,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--length", type=float, default=10_000.0, help="track length [m]")
     parser.add_argument("--repeats", type=int, default=3, help="timed runs of each sweep")
     parser.add_argument("--lsim-length", type=float, default=500.0, help="lsim piece [m]")
-    parser.add_argument("--quick", action="store_true", help="500 m, one run, lsim on 100 m")
-    options = parser.parse_args(argv)
-    if options.quick:
-        options.length, options.repeats, options.lsim_length = 500.0, 1, 100.0
+    options = parse_args(
+        parser, argv, "500 m, one run, lsim on 100 m", length=500.0, repeats=1, lsim_length=100.0
+    )
 
     car = vehicle.HalfCar()
     tracks = tuple(

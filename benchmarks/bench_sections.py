@@ -24,7 +24,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 
-from _harness import measure_child, timing_table  # noqa: E402
+from _harness import measure_child, parse_args, timing_table  # noqa: E402
 
 LENGTH_M, DX_M = 10_000.0, 0.05
 MAX_RATIO = 3.0
@@ -62,10 +62,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=5)
     parser.add_argument("--length", type=float, default=LENGTH_M, help="road length [m]")
-    parser.add_argument("--quick", action="store_true", help="1 km, one process per case")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.length, args.repeats = 1000.0, 1
+    args = parse_args(parser, argv, "1 km, one process per case", length=1000.0, repeats=1)
     started = time.perf_counter()
     results = {
         name: measure_child(

@@ -18,7 +18,7 @@ from __future__ import annotations
 import argparse
 
 import numpy as np
-from _harness import compare, format_time, measure
+from _harness import compare, format_time, measure, parse_args
 from scipy import integrate, signal
 
 import roadprofile as rp
@@ -66,10 +66,9 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("--lsim-length", type=float, default=None, help="lsim piece [m]")
     parser.add_argument("--repeats", type=int, default=10, help="runs of simulate")
     parser.add_argument("--lsim-repeats", type=int, default=3, help="runs of lsim")
-    parser.add_argument("--quick", action="store_true", help="1 km, solve_ivp on 5 m, 3 runs")
-    options = parser.parse_args(argv)
-    if options.quick:
-        options.length, options.ivp_length, options.repeats = 1000.0, 5.0, 3
+    options = parse_args(
+        parser, argv, "1 km, solve_ivp on 5 m, 3 runs", length=1000.0, ivp_length=5.0, repeats=3
+    )
     length = options.length
     lsim_length = length if options.lsim_length is None else options.lsim_length
 

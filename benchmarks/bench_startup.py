@@ -35,7 +35,7 @@ import tempfile
 from collections import defaultdict
 from pathlib import Path
 
-from _harness import RSS_CHILD_MAXRSS, run_child
+from _harness import RSS_CHILD_MAXRSS, parse_args, run_child
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 GOAL_ANALYZE_S = 1.0
@@ -128,10 +128,7 @@ def main(argv: list[str] | None = None) -> int:
         default=[],
         help="another src directory to time alongside this one",
     )
-    parser.add_argument("--quick", action="store_true", help="one run of each")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.repeats = 1
+    args = parse_args(parser, argv, "one run of each", repeats=1)
     sources = [SRC, *args.src]
 
     def argv_of(s: int, name: str) -> list[str]:

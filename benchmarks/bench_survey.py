@@ -35,7 +35,7 @@ from pathlib import Path
 
 import _harness
 import numpy as np
-from _harness import Table, Timing, cpu_seconds, peak_rss_mb
+from _harness import Table, Timing, cpu_seconds, parse_args, peak_rss_mb
 
 import roadprofile as rp
 from roadprofile.surveying import DASK_WORKER_CONFIG, survey_files, unpack
@@ -152,10 +152,7 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="runs of each configuration")
     parser.add_argument("--files", type=int, default=FILES, help="ERD files of 2 km")
-    parser.add_argument("--quick", action="store_true", help="20 files, one run of each")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.files, args.repeats = 20, 1
+    args = parse_args(parser, argv, "20 files, one run of each", files=20, repeats=1)
     start = time.perf_counter()
     paths = network(args.files)
     folder = folder_of(args.files)

@@ -24,7 +24,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 
-from _harness import Table, compare, format_time, measure  # noqa: E402
+from _harness import Table, compare, format_time, measure, parse_args  # noqa: E402
 
 import roadprofile as rp  # noqa: E402
 
@@ -82,10 +82,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--peer-venv", type=Path, default=DEFAULT_VENV)
     parser.add_argument("--no-peer", action="store_true", help="time ours only")
     parser.add_argument("--peer-repeat", type=int, default=3)
-    parser.add_argument("--quick", action="store_true", help="no peer, 3 runs of each")
-    args = parser.parse_args(argv)
-    if args.quick:
-        args.no_peer = True
+    args = parse_args(parser, argv, "no peer, 3 runs of each", no_peer=True)
 
     def road(length: float, method: str = "ifft"):
         return rp.synthesize("B", length=length, dx=0.05, seed=1, method=method)
