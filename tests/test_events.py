@@ -1,4 +1,4 @@
-"""Tests of roadprofile.events: each shape against its equation, composition, the CLI's --event."""
+"""Tests of rp.add_event: each shape against its equation, composition, the CLI's --event."""
 
 import json
 
@@ -9,7 +9,7 @@ from scipy import integrate
 import roadprofile as rp
 from roadprofile import ProfileError
 from roadprofile.app.cli import main
-from roadprofile.events import SHAPES
+from roadprofile.synthesis.events import SHAPES
 
 
 def flat(length=100.0, dx=0.001, start=0.0):

@@ -9,7 +9,8 @@ import pytest
 from scipy import integrate, signal, stats
 
 import roadprofile as rp
-from roadprofile import ProfileError, laplace, synthesis
+from roadprofile import ProfileError
+from roadprofile.synthesis import harmonics, laplace
 
 
 def band_integral(gd_n0, w, lo, hi):
@@ -97,7 +98,7 @@ def test_a_flat_spectrum_of_kurtosis_three_is_laplace_distributed():
     # and with V exponential (gamma shape 1, excess kurtosis 3) that is the Laplace law
     count = 200_001
     k = np.arange(1, count // 2 + 1)
-    plan = synthesis.Harmonics(count, 0.1, k, np.full(k.size, 1e-3), (0.0, 5.0), None, None, None)
+    plan = harmonics.Harmonics(count, 0.1, k, np.full(k.size, 1e-3), (0.0, 5.0), None, None, None)
     (z,), shape = laplace.moving_average(plan, [[np.ones(k.size)]], 3.0, np.random.default_rng(5))
     assert shape == pytest.approx(1.0, rel=1e-4)
     scale = np.std(z) / np.sqrt(2)
@@ -157,7 +158,7 @@ def test_bad_kurtosis_or_distribution_is_an_error_naming_it(options, parameter):
 
 @pytest.mark.parametrize("length, dx", [(10_000.0, 0.05), (10_000.0, 0.1), (1000.0, 0.05)])
 def test_the_kernel_ratio_on_a_fast_fft_length_is_the_exact_one(length, dx):
-    plan = synthesis.plan_harmonics("B", None, None, 2.0, (0.011, 2.83), length, dx)
+    plan = harmonics.plan_harmonics("B", None, None, 2.0, (0.011, 2.83), length, dx)
     gamma = rp.coherence.isotropic(plan.n, 1.5)
     for gains in (np.ones((1, plan.k.size)), np.sqrt([(1 + gamma) / 2, (1 - gamma) / 2])):
         exact = laplace.kernel_kurtosis(plan, gains, exact=True)

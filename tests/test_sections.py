@@ -1,4 +1,4 @@
-"""Tests of roadprofile.sections: each section's PSD, joins without a step, the cross-fade's
+"""Tests of rp.synthesize_sections: each section's PSD, joins without a step, the cross-fade's
 variance, reproducibility and bad input."""
 
 import warnings

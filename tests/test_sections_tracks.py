@@ -9,7 +9,8 @@ import pytest
 from scipy import signal
 
 import roadprofile as rp
-from roadprofile import ProfileError, coherence, iso8608, synthesis
+from roadprofile import ProfileError, coherence, iso8608
+from roadprofile.synthesis import harmonics
 from test_tracks import expected_msc
 
 
@@ -99,7 +100,7 @@ def test_the_pair_keeps_its_cross_covariance_through_a_join(model, gamma_of_n):
     sections = [("C", length), ("E", length)]
     cross = []
     for level, span in zip("CE", spans(sections, transition), strict=True):
-        plan = synthesis.plan_harmonics(level, None, None, 2.0, iso8608.BAND, span, dx)
+        plan = harmonics.plan_harmonics(level, None, None, 2.0, iso8608.BAND, span, dx)
         cross.append(0.5 * plan.amplitude**2 @ gamma_of_n(plan.n))
     where = {  # distance -> cos^2 of the fade there (1 in the first section's interior)
         length / 2: 1.0,
@@ -144,7 +145,7 @@ def test_averaged_coherence_inside_each_section_follows_the_model():
         found = np.array(estimates[i])
         variance = np.convolve(found.var(0, ddof=1), np.ones(9) / 9, mode="same")
         mean, error = found.mean(0), np.sqrt(variance / seeds)
-        plan = synthesis.plan_harmonics(sections[i][0], None, None, 2.0, iso8608.BAND, span, dx)
+        plan = harmonics.plan_harmonics(sections[i][0], None, None, 2.0, iso8608.BAND, span, dx)
         test = np.flatnonzero((f > 0.04) & (f < 2.5))[::3]
         segments = (inner[0].n - nperseg) // (nperseg // 2) + 1
         expected = expected_msc(

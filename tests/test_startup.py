@@ -138,7 +138,8 @@ def test_library_modules_import_scipy_only_when_a_function_needs_it():
         "roadprofile.iso8608",
         "roadprofile.passes",
         "roadprofile.detrending",
-        "roadprofile.synthesis",
+        "roadprofile.synthesis.gaussian",
+        "roadprofile.synthesis.tracks",
         "roadprofile.stats",
     )
     code = (

@@ -1,4 +1,4 @@
-"""Tests of roadprofile.synthesis: exact variance, target PSD, classified back, seeds, errors."""
+"""Tests of roadprofile.synthesize: exact variance, target PSD, classified back, seeds, errors."""
 
 from pathlib import Path
 

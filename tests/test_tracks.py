@@ -9,7 +9,8 @@ import pytest
 from scipy import integrate, signal, special
 
 import roadprofile as rp
-from roadprofile import ProfileError, Spectrum, coherence, iso8608, synthesis
+from roadprofile import ProfileError, Spectrum, coherence, iso8608
+from roadprofile.synthesis import harmonics
 
 PYOPENCRG = "pyopencrg (PyPI: PyOpenCRG) is the independent OpenCRG reader/writer these tests use"
 
@@ -45,7 +46,7 @@ def test_the_isotropic_surface_read_from_the_autocovariance_is_the_closed_form()
     # an independent route: the cross-covariance of an isotropic surface is the track's
     # autocovariance at sqrt(x^2 + B^2); a wide band keeps the band edges out of the way
     # (what remains, < 2e-4, is the band's cut at 9 cycles/m: 6e-4 at a cut at 5)
-    plan = synthesis.plan_harmonics("C", None, None, 2.0, (0.001, 9.0), 10_000.0, 0.05)
+    plan = harmonics.plan_harmonics("C", None, None, 2.0, (0.001, 9.0), 10_000.0, 0.05)
     numeric = coherence.isotropic_on_grid(
         plan.count, plan.dx, plan.k, 0.5 * plan.amplitude**2, 1.5
     )
@@ -125,7 +126,7 @@ def test_averaged_coherence_of_the_pair_follows_the_model(model, gamma_of_n):
     # frequencies (one seed's spread is itself noisy with 24 seeds)
     variance = np.convolve(estimates.var(0, ddof=1), np.ones(9) / 9, mode="same")
     mean, error = estimates.mean(0), np.sqrt(variance / seeds)
-    plan = synthesis.plan_harmonics("C", None, None, 2.0, iso8608.BAND, 10_000.0, dx)
+    plan = harmonics.plan_harmonics("C", None, None, 2.0, iso8608.BAND, 10_000.0, dx)
     test = np.flatnonzero((f > 0.04) & (f < 2.5))[::3]  # 4 window widths inside the band
     segments = (left.n - nperseg) // (nperseg // 2) + 1
     expected = expected_msc(gamma_of_n, plan, f[test], nperseg, segments)
@@ -168,7 +169,7 @@ def test_extreme_coherences_give_one_road_or_two_unrelated_tracks():
 
 
 def test_a_spectrum_gives_the_isotropic_coherence_numerically():
-    plan = synthesis.plan_harmonics("C", None, None, 2.0, iso8608.BAND, 2000.0, 0.1)
+    plan = harmonics.plan_harmonics("C", None, None, 2.0, iso8608.BAND, 2000.0, 0.1)
     n = np.geomspace(0.005, 5, 300)
     spectrum = Spectrum(n, iso8608.model(n, 256e-6), name="power law")
     left, right = rp.synthesize_tracks(spectrum=spectrum, length=2000.0, dx=0.1, seed=1)

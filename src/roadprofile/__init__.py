@@ -4,6 +4,8 @@ The public names are re-exported here. They load on first use (PEP 562), so
 ``import roadprofile`` stays fast and never imports matplotlib or statsmodels.
 """
 
+import sys as _sys
+import types as _types
 from importlib import import_module
 
 from roadprofile.profile import Profile, ProfileError
@@ -25,10 +27,10 @@ _EXPORTS = {
     "ProfileStats": "roadprofile.stats",
     "psd": "roadprofile.spectrum",
     "Spectrum": "roadprofile.spectrum",
-    "synthesize": "roadprofile.synthesis",
-    "synthesize_sections": "roadprofile.sections",
-    "add_event": "roadprofile.events",
-    "synthesize_tracks": "roadprofile.tracks",
+    "synthesize": "roadprofile.synthesis.gaussian",
+    "synthesize_sections": "roadprofile.synthesis.sections",
+    "add_event": "roadprofile.synthesis.events",
+    "synthesize_tracks": "roadprofile.synthesis.tracks",
     "iri": "roadprofile.roughness",
     "hri": "roadprofile.roughness",
     "mri": "roadprofile.roughness",
@@ -40,8 +42,13 @@ _EXPORTS = {
     "localized_roughness": "roadprofile.continuous",
     "survey": "roadprofile.surveying",
 }
-# public submodules, reached as attributes (rp.iso8608.fit, rp.plot.psd, ...)
-_SUBMODULES = ("iso8608", "plot", "datasets", "coherence")
+# public submodules, reached as attributes (rp.iso8608.fit, rp.plot.psd, ...) -> module
+_SUBMODULES = {
+    "iso8608": "roadprofile.iso8608",
+    "plot": "roadprofile.plot",
+    "datasets": "roadprofile.datasets",
+    "coherence": "roadprofile.synthesis.coherence",  # also imported as roadprofile.coherence
+}
 
 __all__ = ["Profile", "ProfileError", *_EXPORTS, *_SUBMODULES]
 
@@ -50,7 +57,7 @@ def __getattr__(name):
     if name in _EXPORTS:
         value = getattr(import_module(_EXPORTS[name]), name)
     elif name in _SUBMODULES:
-        value = import_module(f"roadprofile.{name}")
+        value = import_module(_SUBMODULES[name])
     else:
         raise AttributeError(f"module 'roadprofile' has no attribute {name!r}")
     globals()[name] = value
@@ -59,3 +66,25 @@ def __getattr__(name):
 
 def __dir__():
     return sorted(set(globals()) | set(__all__))
+
+
+class _Package(_types.ModuleType):
+    """The package module: importing a subpackage never binds it over a function.
+
+    The import system sets ``roadprofile.survey`` (the subpackage) on the package when
+    ``roadprofile.survey`` is first imported, whoever imports it; the function
+    `roadprofile.survey` would then be shadowed. This refuses that binding, and the name
+    resolves to the function through `__getattr__` (as `vehicle` does for its own).
+    """
+
+    def __setattr__(self, name, value):
+        if (
+            isinstance(value, _types.ModuleType)
+            and name in _EXPORTS
+            and value.__name__ == f"{__name__}.{name}"
+        ):
+            return
+        super().__setattr__(name, value)
+
+
+_sys.modules[__name__].__class__ = _Package

@@ -388,7 +388,7 @@ EVENT_KEYS = ("at", "height", "length")
 
 def _event_spec(text: str) -> tuple[str, dict]:
     """``haversine:at=50,height=0.05,length=0.5`` -> ("haversine", {"at": 50.0, ...})."""
-    from roadprofile.events import SHAPES
+    from roadprofile.synthesis.events import SHAPES
 
     form = f"expected SHAPE:{'=M,'.join(EVENT_KEYS)}=M (metres)"
     shape, colon, rest = text.partition(":")

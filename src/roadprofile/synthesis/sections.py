@@ -16,12 +16,13 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile import coherence as models
 from roadprofile import iso8608
 from roadprofile.checks import finite, positive
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.synthesis import SEED_BITS, synthesize
-from roadprofile.tracks import synthesize_tracks
+from roadprofile.synthesis import coherence as models
+from roadprofile.synthesis.gaussian import synthesize
+from roadprofile.synthesis.harmonics import SEED_BITS
+from roadprofile.synthesis.tracks import synthesize_tracks
 
 __all__ = ["TRANSITION", "synthesize_sections"]
 

@@ -76,7 +76,7 @@ def moving_average(plan: Any, gains: Any, kurtosis: float, rng: np.random.Genera
 
     Parameters
     ----------
-    plan : roadprofile.synthesis.Harmonics
+    plan : roadprofile.synthesis.harmonics.Harmonics
         The FFT grid (``count``, ``k``) and amplitudes a_k [m] of the target PSD.
     gains : array_like, shape (tracks, noises, K)
         Real gain of noise m on track t at harmonic k: the transfer function of track t
@@ -125,7 +125,7 @@ def moving_average(plan: Any, gains: Any, kurtosis: float, rng: np.random.Genera
     shape = kernel_kurtosis(plan, gains[0]) / float(kurtosis)  # the same on every track
     variance = rng.gamma(shape, 1.0 / shape, size=count)
     noise = np.sqrt(variance) * rng.standard_normal((noises, count))
-    spectra = [fft.rfft(row) for row in noise]  # one call per row: see tracks._gaussian
+    spectra = [fft.rfft(row) for row in noise]  # one call per row: see tracks.py's _gaussian
     tracks_z = []
     for track in transfer:
         total = track[0] * spectra[0]

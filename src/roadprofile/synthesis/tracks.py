@@ -11,16 +11,22 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile import coherence as models
-from roadprofile import iso8608, synthesis
+from roadprofile import iso8608
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.spectrum import Spectrum
+from roadprofile.synthesis import coherence as models
+from roadprofile.synthesis.harmonics import (
+    Harmonics,
+    check_distribution,
+    plan_harmonics,
+    random_generator,
+)
 
 __all__ = ["synthesize_tracks"]
 
 
-def _coherence(coherence: Any, plan: synthesis.Harmonics, spectrum, track_width: float):
+def _coherence(coherence: Any, plan: Harmonics, spectrum, track_width: float):
     """(gamma at the harmonics, the model's name for meta)."""
     n = plan.n
     if callable(coherence):
@@ -122,12 +128,12 @@ def synthesize_tracks(
     preprint 2014:4 (Laplace roads on two tracks); ASAM OpenCRG 1.2 (v to the left).
     """
     track_width = positive(track_width, "track_width", "distance between the tracks in metres")
-    plan = synthesis.plan_harmonics(road_class, gd_n0, spectrum, w, band, length, dx)
-    laplace_road = synthesis.check_distribution(distribution, kurtosis)
+    plan = plan_harmonics(road_class, gd_n0, spectrum, w, band, length, dx)
+    laplace_road = check_distribution(distribution, kurtosis)
     gamma, model = _coherence(coherence, plan, spectrum, track_width)
-    rng, seed_used = synthesis._rng(seed)
+    rng, seed_used = random_generator(seed)
     if laplace_road:
-        from roadprofile import laplace
+        from roadprofile.synthesis import laplace
 
         common, difference = np.sqrt(0.5 * (1.0 + gamma)), np.sqrt(0.5 * (1.0 - gamma))
         gains = [[common, difference], [common, -difference]]
@@ -154,7 +160,7 @@ def synthesize_tracks(
     return result[0], result[1]
 
 
-def _gaussian(plan: synthesis.Harmonics, gamma: np.ndarray, rng: np.random.Generator):
+def _gaussian(plan: Harmonics, gamma: np.ndarray, rng: np.random.Generator):
     """Left and right tracks with the harmonics' amplitudes and a phase lag arccos(gamma)."""
     from scipy import fft
 
