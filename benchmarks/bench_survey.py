@@ -36,7 +36,9 @@ from pathlib import Path
 import numpy as np
 
 import roadprofile as rp
-from roadprofile.surveying import DASK_WORKER_CONFIG, survey_files, unpack
+from roadprofile.survey.executors import DASK_WORKER_CONFIG
+from roadprofile.survey.table import unpack
+from roadprofile.survey.work import survey_files
 
 DX_M = 0.25
 FILE_M = 2000.0

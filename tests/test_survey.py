@@ -14,15 +14,10 @@ import pytest
 import roadprofile as rp
 from roadprofile.app import documents
 from roadprofile.app.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_SOME_FAILED, main
-from roadprofile.surveying import (
-    COLUMNS,
-    DASK_WORKER_CONFIG,
-    TEXT_COLUMNS,
-    read_table,
-    survey_file,
-    survey_files,
-    unpack,
-)
+from roadprofile.survey import executors
+from roadprofile.survey.executors import DASK_WORKER_CONFIG
+from roadprofile.survey.table import COLUMNS, TEXT_COLUMNS, read_table, unpack
+from roadprofile.survey.work import survey_file, survey_files
 
 SEGMENT_M = 100.0
 WINDOW_M = 400.0
@@ -218,7 +213,7 @@ def test_an_interrupted_command_leaves_no_output_and_resume_finishes(network, tm
             raise KeyboardInterrupt
         return real(path, options)
 
-    monkeypatch.setattr("roadprofile.surveying.survey_file", interrupted)
+    monkeypatch.setattr(executors, "survey_file", interrupted)  # where the executor finds it
     argv = ["survey", str(folder), "-o", str(output), "--workers", "1",
             "--segment", "100", "--class-window", "400"]
     with pytest.raises(KeyboardInterrupt):
@@ -238,10 +233,8 @@ def test_an_interrupted_command_leaves_no_output_and_resume_finishes(network, tm
 
 def test_an_executor_failing_midway_leaves_no_output(network, tmp_path, monkeypatch):
     folder, _ = network
-    import roadprofile.surveying as module
-
     output = tmp_path / "segments.parquet"
-    monkeypatch.setattr(module, "ProcessPoolExecutor", lambda max_workers: Counting(2))
+    monkeypatch.setattr(executors, "ProcessPoolExecutor", lambda max_workers: Counting(2))
     code = None
     with pytest.raises(KeyboardInterrupt):
         code = main(["survey", str(folder), "-o", str(output), "--workers", "2"])

@@ -40,7 +40,7 @@ _EXPORTS = {
     "straightedge": "roadprofile.straightedging",
     "iri_continuous": "roadprofile.continuous",
     "localized_roughness": "roadprofile.continuous",
-    "survey": "roadprofile.surveying",
+    "survey": "roadprofile.survey.network",
 }
 # public submodules, reached as attributes (rp.iso8608.fit, rp.plot.psd, ...) -> module
 _SUBMODULES = {

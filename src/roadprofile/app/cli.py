@@ -976,7 +976,7 @@ def cmd_survey(args: argparse.Namespace) -> int:
     import roadprofile as rp
     from roadprofile.app import documents
     from roadprofile.app.progress import bar
-    from roadprofile.surveying import connect, write_table
+    from roadprofile.survey import connect, write_table
 
     _refuse_us(args)
     if args.workers is not None and args.workers < 1:

@@ -1,0 +1,139 @@
+"""Where the survey's files are surveyed: in this process, a `concurrent.futures` pool
+(processes by default) or a dask.distributed cluster, in batches of a few files per task.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Iterator
+from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
+
+import numpy as np
+
+from roadprofile.profile import ProfileError
+from roadprofile.survey.table import unpack
+from roadprofile.survey.work import survey_file, survey_files
+
+__all__ = [
+    "BATCHES_PER_SURVEY",
+    "BATCH_FILES",
+    "DASK_WORKER_CONFIG",
+    "SCHEDULER_TIMEOUT_S",
+    "Completed",
+    "check_workers",
+    "connect",
+]
+
+SCHEDULER_TIMEOUT_S = 5.0
+
+#: Most files in one task sent to a worker, and the fewest tasks a survey is cut into.
+BATCH_FILES = 8
+BATCHES_PER_SURVEY = 32
+
+
+class Completed:
+    """(index, rows) of the tasks `todo`, as they complete; its length is their number.
+
+    `tasks` are the ``(path, options)`` of `survey_file`; `executor` a
+    `concurrent.futures.Executor`, a `distributed.Client` or None (a process pool of
+    `workers` processes; with `workers` 1, this process, without a pool).
+    """
+
+    def __init__(self, todo, tasks, executor, workers):
+        self.todo, self.tasks, self.executor, self.workers = todo, tasks, executor, workers
+
+    def __len__(self) -> int:
+        return len(self.todo)
+
+    def __iter__(self) -> Iterator[tuple[int, list[dict]]]:
+        if not self.todo:
+            return
+        executor, owned = self.executor, None
+        if executor is None and self.workers == 1:
+            for i in self.todo:
+                yield i, survey_file(*self.tasks[i])
+            return
+        if executor is None:
+            count = min(self.workers or os.cpu_count() or 1, len(self.todo))
+            executor = owned = ProcessPoolExecutor(max_workers=count)
+        elif hasattr(executor, "get_executor"):  # a distributed.Client
+            executor = executor.get_executor()
+        if not isinstance(executor, Executor) and not hasattr(executor, "submit"):
+            raise ProfileError(
+                f"executor: expected a concurrent.futures.Executor or a distributed.Client, "
+                f"got {type(executor).__name__}"
+            )
+        # a few files per task: one round trip to a worker for several files keeps the
+        # scheduling and transfer cost (a dask cluster's above all) small beside the work
+        size = max(1, min(BATCH_FILES, len(self.todo) // BATCHES_PER_SURVEY))
+        batches = [self.todo[k : k + size] for k in range(0, len(self.todo), size)]
+        futures = {}
+        done = False
+        try:
+            futures = {
+                executor.submit(survey_files, [self.tasks[i] for i in batch]): batch
+                for batch in batches
+            }
+            for future in as_completed(futures):
+                yield from zip(futures[future], unpack(future.result()), strict=True)
+            done = True
+        finally:
+            for future in futures:
+                future.cancel()
+            if owned is not None:
+                owned.shutdown(wait=done, cancel_futures=True)
+
+
+def check_workers(workers) -> int | None:
+    """`workers` as a whole number of processes of at least 1, or None."""
+    if workers is None:
+        return None
+    if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
+        raise ProfileError(
+            f"workers: expected a whole number of processes of at least 1, got {workers!r}"
+        )
+    return int(workers)
+
+
+#: dask settings for the workers of a survey cluster (``dask.config.set(DASK_WORKER_CONFIG)``
+#: before the cluster starts, or the same keys in the workers' YAML or ``DASK_*``
+#: environment). Each is a documented dask setting; on a 2-core machine they cut the extra
+#: CPU a dask worker spends beside the files (benchmarks/bench_survey.py):
+#:
+#: - the statistical profiler samples the busy thread's stack every 10 ms (it feeds the
+#:   dashboard's profile page only);
+#: - the event loop's watchdog wakes every 20 ms (it only warns of a blocked loop);
+#: - ``MALLOC_TRIM_THRESHOLD_=65536`` (dask's default for the worker processes) gives every
+#:   freed block above 64 kB back to the OS, so the next file's arrays fault their pages in
+#:   again (4 times the page faults of a plain process); a survey's workers hold a few files
+#:   at a time and need no trimming.
+DASK_WORKER_CONFIG = {
+    "distributed.worker.profile.enabled": False,
+    "distributed.admin.tick.interval": "500ms",
+    "distributed.nanny.pre-spawn-environ.MALLOC_TRIM_THRESHOLD_": None,
+}
+
+
+def connect(address: str, *, timeout: float = SCHEDULER_TIMEOUT_S):
+    """A `distributed.Client` of the dask scheduler at `address` (``tcp://host:8786``).
+
+    Raises
+    ------
+    ProfileError
+        If dask.distributed is not installed, or the scheduler cannot be reached within
+        `timeout` [s].
+    """
+    try:
+        from distributed import Client
+    except ImportError as exc:
+        raise ProfileError(
+            f"scheduler: a dask cluster needs dask.distributed (pip install "
+            f"'roadprofile-lab[dask]'): {exc}"
+        ) from exc
+    try:
+        return Client(address, timeout=f"{timeout:g}s")
+    except (OSError, TimeoutError, ValueError) as exc:
+        raise ProfileError(
+            f"scheduler: cannot reach the dask scheduler at {address} within {timeout:g} s "
+            f"({type(exc).__name__}: {exc}); is `dask scheduler` running there?"
+        ) from exc

@@ -1,0 +1,151 @@
+"""The survey's sources: directories, globs, files and manifest CSVs, expanded into the
+files to survey with their labels, chainage and channels, in order.
+"""
+
+from __future__ import annotations
+
+import glob
+import os
+from pathlib import Path
+
+from roadprofile.profile import ProfileError
+from roadprofile.survey.table import LABELS
+
+__all__ = ["MANIFEST_COLUMNS", "jobs"]
+
+#: Columns a manifest CSV may have; ``path`` is required.
+MANIFEST_COLUMNS = ("path", "section", "lane", "direction", "start_m", "channel", "channels")
+_GLOB = set("*?[")
+
+
+def _known_suffixes() -> set[str]:
+    from roadprofile.io import FORMATS
+
+    return {suffix for fmt in FORMATS.values() for suffix in fmt.suffixes}
+
+
+def jobs(sources) -> list[dict]:
+    """{"path", "source", labels, "start_m", "channels"} of every file, in order.
+
+    `sources` as `roadprofile.survey` takes them (a directory, a glob, a file, a manifest
+    CSV or a list of these); a `ProfileError` for one that names no file.
+    """
+    items = [sources] if isinstance(sources, (str, os.PathLike)) else list(sources)
+    if not items:
+        raise ProfileError("sources: no files given")
+    found = []
+    for item in items:
+        found += _expand(item)
+    return found
+
+
+def _job(path, source=None, **fields) -> dict:
+    return {
+        "path": str(path),
+        "source": str(path if source is None else source),
+        **{name: fields.get(name) for name in LABELS},
+        "start_m": fields.get("start_m"),
+        "channels": fields.get("channels"),
+    }
+
+
+def _expand(item) -> list[dict]:
+    text = os.fspath(item)
+    path = Path(text)
+    if not path.exists() and _GLOB & set(text):
+        found = [Path(p) for p in glob.glob(text, recursive=True) if Path(p).is_file()]
+        if not found:
+            raise ProfileError(f"{text}: no files match this pattern")
+        return [_job(p) for p in sorted(found, key=_path_key)]
+    if not path.exists():
+        raise ProfileError(f"{text}: no such file or directory")
+    if path.is_dir():
+        known = _known_suffixes()
+        found = [
+            p
+            for p in path.rglob("*")
+            if p.is_file()
+            and p.suffix.lower() in known
+            and not any(part.startswith(".") for part in p.relative_to(path).parts)
+        ]
+        if not found:
+            raise ProfileError(
+                f"{text}: no profile files in this directory or below (suffixes "
+                f"{', '.join(sorted(known))})"
+            )
+        return [_job(p) for p in sorted(found, key=_path_key)]
+    if _is_manifest(path):
+        return _manifest(path)
+    return [_job(path, text)]
+
+
+def _path_key(path: Path) -> list:
+    from roadprofile.io import natural_key
+
+    return [natural_key(Path(part)) for part in path.parts]
+
+
+def _header(path: Path) -> list[str]:
+    try:
+        with open(path, encoding="utf-8", errors="replace") as stream:
+            for line in stream:
+                if line.strip() and not line.lstrip().startswith("#"):
+                    return [cell.strip().strip('"').lower() for cell in line.split(",")]
+    except OSError:
+        pass
+    return []
+
+
+def _is_manifest(path: Path) -> bool:
+    """A CSV naming manifest columns (or named ``*manifest*``) lists files to survey."""
+    if path.suffix.lower() != ".csv":
+        return False
+    return "manifest" in path.stem.lower() or bool(set(_header(path)) & set(MANIFEST_COLUMNS))
+
+
+def _manifest(path: Path) -> list[dict]:
+    import pandas as pd
+
+    try:
+        table = pd.read_csv(path, dtype=str, keep_default_na=False, skipinitialspace=True)
+    except (OSError, ValueError) as exc:
+        raise ProfileError(f"{path}: cannot read the manifest: {exc}") from exc
+    table.columns = [str(c).strip().lower() for c in table.columns]
+    if "path" not in table.columns:
+        raise ProfileError(
+            f"{path}: a manifest needs a 'path' column (the profile files); its columns are "
+            f"{list(table.columns)}"
+        )
+    unknown = [c for c in table.columns if c not in MANIFEST_COLUMNS]
+    if unknown:
+        raise ProfileError(
+            f"{path}: unknown manifest column {unknown[0]!r}; the columns are "
+            f"{', '.join(MANIFEST_COLUMNS)}"
+        )
+    jobs = []
+    for line, row in enumerate(table.to_dict("records"), start=2):
+        jobs.append(_manifest_job(path, line, row))
+    if not jobs:
+        raise ProfileError(f"{path}: the manifest lists no files")
+    return jobs
+
+
+def _manifest_job(manifest: Path, line: int, row: dict) -> dict:
+    where = f"{manifest}: line {line}"
+    name = row["path"].strip()
+    if not name:
+        raise ProfileError(f"{where}: empty path")
+    file = Path(name) if Path(name).is_absolute() else manifest.parent / name
+    if not file.is_file():
+        raise ProfileError(f"{where}: {name}: no such file ({file})")
+    start = row.get("start_m", "").strip()
+    try:
+        start_m = float(start) if start else None
+    except ValueError:
+        raise ProfileError(
+            f"{where}: start_m: expected a chainage in metres, got {start!r}"
+        ) from None
+    chosen = " ; ".join(row.get(k, "") for k in ("channel", "channels") if row.get(k))
+    channels = tuple(c.strip() for c in chosen.split(";") if c.strip()) or None
+    labels = {k: (row.get(k, "").strip() or None) for k in LABELS}
+    return _job(file, name, start_m=start_m, channels=channels, **labels)

@@ -1,0 +1,110 @@
+"""Network surveys: IRI, MRI, HRI, Ride Number, filled length and ISO 8608 class per segment
+of many files, on all cores (`concurrent.futures`) or on a dask.distributed cluster.
+
+`survey` returns one table (a row per file, track and segment, and an error row per file that
+failed); `roadprofile.survey.work.survey_file` is its unit of work: it takes a path, reads the
+file itself and returns the rows, so that only rows travel between processes or hosts.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from roadprofile.checks import positive
+from roadprofile.survey.executors import Completed, check_workers
+from roadprofile.survey.manifests import jobs as expand_sources
+from roadprofile.survey.table import frame, part_path, read_part, write_part
+
+__all__ = ["survey"]
+
+
+def survey(
+    sources,
+    *,
+    segment_length: float = 100.0,
+    class_window: float = 1000.0,
+    executor=None,
+    workers: int | None = None,
+    read_options: Mapping[str, Any] | None = None,
+    progress: Callable[[Iterable], Iterable] | None = None,
+    parts: str | os.PathLike | None = None,
+):
+    """IRI, MRI, HRI, Ride Number, filled length and ISO 8608 class per segment of many files.
+
+    Parameters
+    ----------
+    sources : str, path-like or list of them
+        A directory (its profile files by suffix, recursively; hidden files and folders
+        skipped), a glob (``"runs/**/*.erd"``), a file, a manifest CSV, or a list of
+        these. A manifest is a CSV with a ``path`` column and optionally ``section``,
+        ``lane``, ``direction``, ``start_m`` (the chainage [m] added to the file's
+        distances), ``channel`` or ``channels`` (the channels to survey, separated by
+        ``;``); relative paths are relative to the manifest's folder.
+    segment_length : float, default 100.0
+        Reporting segment [m], laid from each profile's start (as `roadprofile.iri`).
+    class_window : float, default 1000.0
+        Length [m] of the windows the ISO 8608 class is fitted over (see Notes).
+    executor : concurrent.futures.Executor or distributed.Client, optional
+        Where the files are surveyed. Default: a process pool of `workers` processes.
+    workers : int, optional
+        Processes of the default pool (default ``os.cpu_count()``); 1 runs in this
+        process, without a pool.
+    read_options : mapping, optional
+        Keywords of `roadprofile.read_channels` (``units``, ``gaps``, ``max_gap``, ...).
+    progress : callable, optional
+        ``progress(iterable)`` wraps the files as they complete (e.g. a tqdm bar); the
+        iterable has a length.
+    parts : str or path-like, optional
+        A directory: each file's rows are written there atomically as it completes
+        (Parquet with pyarrow, else CSV), and files whose part is already there are not
+        surveyed again (resume after an interruption). Error rows get no part: a file
+        that failed is tried again.
+
+    Returns
+    -------
+    pandas.DataFrame
+        `COLUMNS`, a row per file, track and segment, files in the order of `sources`,
+        whatever the order they completed in. ``track`` is the channel name.
+        ``mri_m_per_km`` and ``hri_m_per_km`` are set, on the rows of both tracks, for a
+        file whose two tracks are named LEFT and RIGHT (NaN otherwise). ``filled_m`` is
+        the length of the segment resting on filled dropouts (`roadprofile.gaps`). A
+        file that failed has one row with ``source``, its labels and ``error``.
+
+    Raises
+    ------
+    ProfileError
+        If a source does not exist, a directory holds no profile files, a glob matches
+        nothing, a manifest has no ``path`` column or names a file that does not exist,
+        or `workers` is not a whole number of at least 1.
+
+    Notes
+    -----
+    The ISO 8608 fit (`roadprofile.iso8608.fit`, w = 2) of a 100 m segment is noise, so
+    each track is cut into windows of `class_window` from its start, the rest shorter
+    than half a window joining the last window; every segment gets the Gd(n0), w and
+    class of the window that holds its middle.
+    """
+    jobs = expand_sources(sources)
+    common = {
+        "segment_length": positive(segment_length, "segment_length", "length in metres"),
+        "class_window": positive(class_window, "class_window", "length in metres"),
+        "read_options": dict(read_options or {}),
+    }
+    workers = check_workers(workers)
+    tasks = [(job.pop("path"), {**common, **job}) for job in jobs]
+    folder = Path(parts) if parts is not None else None
+    results: list[list[dict] | None] = [None] * len(tasks)
+    if folder is not None:
+        folder.mkdir(parents=True, exist_ok=True)
+        for i, (path, options) in enumerate(tasks):
+            results[i] = read_part(part_path(folder, path, options))
+    todo = [i for i, found in enumerate(results) if found is None]
+    completed = Completed(todo, tasks, executor, workers)
+    for i, rows in progress(completed) if progress is not None else completed:
+        results[i] = rows
+        if folder is not None and not any(row.get("error") for row in rows):
+            write_part(part_path(folder, *tasks[i]), rows)
+    return frame([row for rows in results for row in rows or ()])

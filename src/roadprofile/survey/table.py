@@ -1,0 +1,184 @@
+"""The survey's table: its columns, rows packed for transfer, atomic Parquet/CSV writing
+and reading, and the per-file parts that ``--resume`` picks up.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import io
+import json
+import math
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from roadprofile.io.atomic import atomic_write_bytes
+from roadprofile.profile import ProfileError
+
+__all__ = [
+    "COLUMNS",
+    "LABELS",
+    "TEXT_COLUMNS",
+    "frame",
+    "is_missing",
+    "pack",
+    "part_path",
+    "read_part",
+    "read_table",
+    "unpack",
+    "write_part",
+    "write_table",
+]
+
+#: The columns of the table, in order.
+COLUMNS = (
+    "source",
+    "section",
+    "lane",
+    "direction",
+    "track",
+    "start_m",
+    "end_m",
+    "iri_m_per_km",
+    "ride_number",
+    "mri_m_per_km",
+    "hri_m_per_km",
+    "filled_m",
+    "gd_n0_m3",
+    "w",
+    "iso8608_class",
+    "error",
+)
+#: Columns of text (None where there is no value); the others are float64 (NaN).
+TEXT_COLUMNS = ("source", "section", "lane", "direction", "track", "iso8608_class", "error")
+#: The label columns a source may give (a manifest's): section, lane and direction.
+LABELS = ("section", "lane", "direction")
+
+
+def frame(rows: list[dict]):
+    """The table of `rows`, with the same columns and dtypes however it was made."""
+    import pandas as pd
+
+    data = {}
+    for column in COLUMNS:
+        values = [row.get(column) for row in rows]
+        if column in TEXT_COLUMNS:
+            data[column] = pd.Series(
+                [None if is_missing(v) else str(v) for v in values], dtype=object
+            )
+        else:
+            data[column] = pd.Series(
+                [math.nan if is_missing(v) else float(v) for v in values], dtype="float64"
+            )
+    return pd.DataFrame(data, columns=list(COLUMNS))
+
+
+def is_missing(value) -> bool:
+    """True for None and a float NaN: an empty cell of the table."""
+    return value is None or (isinstance(value, float) and math.isnan(value))
+
+
+def part_path(folder: Path, path: str, options: Mapping[str, Any]) -> Path:
+    """The part of the file `path` surveyed with `options`, in `folder`.
+
+    A part is of one file surveyed with these options: other options, another part.
+    """
+    key = json.dumps([os.path.abspath(path), options], sort_keys=True, default=str)
+    digest = hashlib.sha256(key.encode("utf-8", "surrogateescape")).hexdigest()[:24]
+    return folder / f"{digest}.{'parquet' if has_pyarrow() else 'csv'}"
+
+
+def has_pyarrow() -> bool:
+    """Whether pyarrow (Parquet) is installed."""
+    try:
+        import pyarrow  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def write_part(path: Path, rows: list[dict]) -> None:
+    """Write the rows of one file as a part (atomically, as `write_table`)."""
+    write_table(frame(rows), path)
+
+
+def read_part(path: Path) -> list[dict] | None:
+    """The rows of a part (or of a table) at `path`, or None if there is none."""
+    import pandas as pd
+
+    if not path.exists():
+        return None
+    if path.suffix == ".parquet":
+        table = pd.read_parquet(path)
+    else:
+        table = pd.read_csv(
+            path,
+            dtype={c: str for c in TEXT_COLUMNS},
+            keep_default_na=False,
+            na_values={c: [""] for c in COLUMNS},
+            float_precision="round_trip",
+        )
+    return frame(table.to_dict("records")).to_dict("records")
+
+
+def read_table(path: str | os.PathLike):
+    """A table `write_table` wrote (Parquet or CSV), with the columns and dtypes of `survey`."""
+    path = Path(path)
+    if not path.exists():
+        raise ProfileError(f"{path}: no such file")
+    return frame(read_part(path))
+
+
+def write_table(table, path: str | os.PathLike) -> Path:
+    """Write a survey table atomically: Parquet (pyarrow) for ``.parquet``, else CSV.
+
+    The file appears complete or not at all: the bytes go to a hidden temporary file
+    beside it, flushed to disk, then renamed onto `path`.
+    """
+    path = Path(path)
+    buffer = io.BytesIO()
+    if path.suffix.lower() in (".parquet", ".pq"):
+        if not has_pyarrow():
+            raise ProfileError(
+                f"{path}: writing Parquet needs pyarrow (pip install 'roadprofile-lab[parquet]'); "
+                "or write a .csv"
+            )
+        table.to_parquet(buffer, index=False, engine="pyarrow")
+    else:
+        buffer.write(table.to_csv(index=False).encode("utf-8", "surrogateescape"))
+    atomic_write_bytes(path, buffer.getvalue())
+    return path
+
+
+def pack(results: list[list[dict]]) -> dict[str, Any]:
+    """The rows of each file of a batch by column (`unpack` gives them back)."""
+    rows = [row for rows in results for row in rows]
+    packed: dict[str, Any] = {"rows_per_file": [len(rows) for rows in results]}
+    for column in COLUMNS:
+        values = [row.get(column) for row in rows]
+        if column in TEXT_COLUMNS:
+            packed[column] = [None if is_missing(v) else str(v) for v in values]
+        else:
+            packed[column] = np.array(
+                [math.nan if is_missing(v) else float(v) for v in values], dtype=np.float64
+            )
+    return packed
+
+
+def unpack(packed: Mapping[str, Any]) -> list[list[dict]]:
+    """The rows of each file of a batch `survey_files` packed (keyed by `COLUMNS`)."""
+    columns = {
+        c: packed[c] if c in TEXT_COLUMNS else np.asarray(packed[c]).tolist() for c in COLUMNS
+    }
+    rows = [
+        dict(zip(COLUMNS, values, strict=True))
+        for values in zip(*columns.values(), strict=True)
+    ]
+    found, start = [], 0
+    for count in packed["rows_per_file"]:
+        found.append(rows[start : start + count])
+        start += count
+    return found

@@ -1,0 +1,214 @@
+"""The survey's unit of work: one file in, its table rows out (a row per track and
+segment), read and computed by whichever process or host runs it.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import warnings
+from collections.abc import Mapping, Sequence
+from typing import Any
+
+import numpy as np
+
+from roadprofile.profile import Profile, ProfileError
+from roadprofile.survey.table import LABELS, pack
+
+__all__ = ["ISO_BAND", "segment_rows", "survey_file", "survey_files"]
+
+#: The ISO 8608 fit's band [cycles/m] (`roadprofile.iso8608.fit`'s default).
+ISO_BAND = (0.011, 2.83)
+
+
+def survey_file(path: str, options: Mapping[str, Any]) -> list[dict]:
+    """The table rows of one file: a row per track and segment, or one error row.
+
+    Parameters
+    ----------
+    path : str
+        The profile file; read here (`roadprofile.read_channels`), by whoever runs this.
+    options : mapping
+        ``segment_length`` [m], ``class_window`` [m], ``read_options`` (keywords of
+        `read_channels`), and for this file ``source`` (its name in the table), ``start_m``
+        (chainage added to the distances [m]), ``channels`` (the channels to survey, or None
+        for all), ``section``, ``lane``, ``direction``.
+
+    Returns
+    -------
+    list of dict
+        Keyed by `COLUMNS`. A file that cannot be read or surveyed gives one row with
+        ``source``, the labels and ``error`` (the `ProfileError` message), the rest NaN.
+    """
+    labels = {
+        "source": str(options.get("source", path)),
+        **{name: options.get(name) for name in LABELS},
+    }
+    try:
+        if threading.current_thread() is not threading.main_thread():
+            return _rows(path, options, labels)  # the filters are global: not from a thread
+        with warnings.catch_warnings():
+            # the fits at a coarse dx warn that the ISO band is cut: a table has no room
+            warnings.simplefilter("ignore")
+            return _rows(path, options, labels)
+    except ProfileError as exc:
+        message = str(exc)  # a file of one unnamed channel: the channel says nothing
+        message = message[len("channel '': ") :] if message.startswith("channel '': ") else message
+        return [{**labels, "error": message}]
+    except Exception as exc:  # a bad file must never stop a survey of thousands
+        return [{**labels, "error": f"{path}: cannot survey: {type(exc).__name__}: {exc}"}]
+
+
+def _rows(path: str, options: Mapping[str, Any], labels: dict) -> list[dict]:
+    import roadprofile as rp
+
+    tracks = rp.read_channels(path, **dict(options.get("read_options") or {}))
+    tracks = _chosen(path, tracks, options.get("channels"))
+    return segment_rows(
+        tracks,
+        segment_length=float(options["segment_length"]),
+        class_window=float(options["class_window"]),
+        chainage=float(options.get("start_m") or 0.0),
+        labels=labels,
+    )
+
+
+def segment_rows(
+    tracks: Mapping[str, Profile],
+    *,
+    segment_length: float,
+    class_window: float,
+    chainage: float = 0.0,
+    labels: Mapping[str, Any] | None = None,
+) -> list[dict]:
+    """The survey's rows of the tracks of one file: a row per track and segment.
+
+    Parameters
+    ----------
+    tracks : mapping of str to Profile
+        The file's tracks by channel name (`roadprofile.read_channels`).
+    segment_length : float
+        Reporting segment [m], laid from each profile's start (as `roadprofile.iri`).
+    class_window : float
+        Length [m] of the windows the ISO 8608 class is fitted over (`roadprofile.survey`).
+    chainage : float, default 0.0
+        Added to the distances of ``start_m`` and ``end_m`` [m].
+    labels : mapping, optional
+        Cells every row gets (``source``, ``section``, ``lane``, ``direction``).
+
+    Returns
+    -------
+    list of dict
+        Keyed by `roadprofile.survey.table.COLUMNS` (without the labels not given): IRI,
+        Ride Number, MRI and HRI (when the tracks are LEFT and RIGHT, else absent),
+        filled length and the ISO 8608 fit of the segment's class window.
+    """
+    import roadprofile as rp
+
+    labels = dict(labels or {})
+    length = float(segment_length)
+    pair = _pair_series(tracks, length)
+    rows = []
+    for name, profile in tracks.items():
+        iri = rp.iri(profile, segment_length=length)
+        rn = rp.ride_number(profile, segment_length=length).reindex(iri.index)
+        left = np.asarray(iri.index.left, dtype=float)
+        right = np.asarray(iri.index.right, dtype=float)
+        filled = _filled(profile, left, right)
+        windows = _class_windows(profile, float(class_window))
+        which = _window_of(profile, 0.5 * (left + right), float(class_window))
+        extra = {key: series.reindex(iri.index).to_numpy() for key, series in pair.items()}
+        for i in range(len(iri)):
+            gd_n0, w, road_class = windows[which[i]]
+            rows.append(
+                {
+                    **labels,
+                    "track": name,
+                    "start_m": left[i] + chainage,
+                    "end_m": right[i] + chainage,
+                    "iri_m_per_km": float(iri.iloc[i]),
+                    "ride_number": float(rn.iloc[i]),
+                    **{key: float(values[i]) for key, values in extra.items()},
+                    "filled_m": float(filled[i]),
+                    "gd_n0_m3": gd_n0,
+                    "w": w,
+                    "iso8608_class": road_class,
+                    "error": None,
+                }
+            )
+    return rows
+
+
+def _chosen(path: str, tracks: dict[str, Profile], channels) -> dict[str, Profile]:
+    if not channels:
+        return tracks
+    missing = [name for name in channels if name not in tracks]
+    if missing:
+        raise ProfileError(
+            f"{path}: no channel {missing[0]!r}; the channels are {list(tracks)}"
+        )
+    return {name: tracks[name] for name in channels}
+
+
+def _pair_series(tracks: Mapping[str, Profile], length: float) -> dict:
+    """MRI and HRI per segment when the tracks are LEFT and RIGHT, else nothing."""
+    import roadprofile as rp
+
+    upper = {name.upper(): profile for name, profile in tracks.items()}
+    if len(tracks) != 2 or set(upper) != {"LEFT", "RIGHT"}:
+        return {}
+    left, right = upper["LEFT"], upper["RIGHT"]
+    return {
+        "mri_m_per_km": rp.mri(left, right, segment_length=length),
+        "hri_m_per_km": rp.hri(left, right, segment_length=length),
+    }
+
+
+def _filled(profile: Profile, left: np.ndarray, right: np.ndarray) -> np.ndarray:
+    from roadprofile.gaps import filled_lengths
+
+    return filled_lengths(profile, left, right)
+
+
+def _window_count(profile: Profile, window: float) -> int:
+    # windows of `window` from the start; a rest shorter than half a window joins the last
+    return max(1, math.floor(profile.length / window + 0.5))
+
+
+def _window_of(profile: Profile, middles: np.ndarray, window: float) -> np.ndarray:
+    """The class window of each segment: the one that holds the segment's middle."""
+    count = _window_count(profile, window)
+    index = np.floor((middles - profile.start) / window).astype(int)
+    return np.clip(index, 0, count - 1)
+
+
+def _class_windows(profile: Profile, window: float) -> list[tuple]:
+    """(Gd(n0) [m^3], w, class) of each class window; NaN, NaN, None where no fit."""
+    import roadprofile as rp
+
+    count = _window_count(profile, window)
+    found = []
+    for j in range(count):
+        start = profile.start + j * window
+        end = profile.end if j == count - 1 else start + window
+        band = (ISO_BAND[0], min(ISO_BAND[1], 0.5 / profile.dx))
+        try:
+            # the band up to what the spacing resolves: the same fit, without the warning
+            # (which worker threads, whose warning filters are not their own, would print)
+            fit = rp.iso8608.fit(profile.segment(start, end), band=band)
+        except ProfileError:
+            found.append((math.nan, math.nan, None))
+            continue
+        found.append((float(fit.gd_n0), float(fit.w), fit.road_class))
+    return found
+
+
+def survey_files(tasks: Sequence[tuple[str, Mapping[str, Any]]]) -> dict[str, Any]:
+    """`survey_file` of each ``(path, options)`` of a batch, in order (one task, one trip).
+
+    Returns the batch's rows by column (`unpack` gives them back): a float64 array per
+    number column, a list per text column and the row count of each file. Hundreds of
+    small dicts cost a few milliseconds per task to pickle (and to size, on a dask
+    worker); a few arrays cost tens of microseconds.
+    """
+    return pack([survey_file(path, options) for path, options in tasks])
