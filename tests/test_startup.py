@@ -157,3 +157,32 @@ def test_a_bar_that_is_not_drawn_does_not_import_tqdm():
         "print('tqdm' in sys.modules)\n"
     )
     assert _run(code).strip() == "False"
+
+
+def test_the_survey_subpackage_imported_first_does_not_shadow_rp_survey():
+    code = (
+        "import inspect, roadprofile as rp\n"
+        "from roadprofile.survey import connect, executors\n"
+        "from roadprofile.survey.network import survey\n"
+        "print(inspect.isfunction(rp.survey), rp.survey is survey)\n"
+    )
+    assert _run(code).split() == ["True", "True"]
+
+
+def test_the_survey_task_unpickles_in_a_fresh_process():
+    import pickle
+
+    from roadprofile.survey.work import survey_files
+
+    code = f"import pickle\nf = pickle.loads({pickle.dumps(survey_files)!r})\nprint(f.__module__)"
+    assert _run(code).strip() == "roadprofile.survey.work"
+
+
+def test_rp_coherence_is_one_module_however_it_is_reached():
+    code = (
+        "import roadprofile as rp\nimport roadprofile.coherence as c\n"
+        "from roadprofile.coherence import MODELS\n"
+        "from roadprofile.synthesis import coherence\n"
+        "print(rp.coherence is c is coherence, MODELS is coherence.MODELS)\n"
+    )
+    assert _run(code).split() == ["True", "True"]
