@@ -388,7 +388,7 @@ EVENT_KEYS = ("at", "height", "length")
 
 def _event_spec(text: str) -> tuple[str, dict]:
     """``haversine:at=50,height=0.05,length=0.5`` -> ("haversine", {"at": 50.0, ...})."""
-    from roadprofile.events import SHAPES
+    from roadprofile.synthesis.events import SHAPES
 
     form = f"expected SHAPE:{'=M,'.join(EVENT_KEYS)}=M (metres)"
     shape, colon, rest = text.partition(":")
@@ -976,7 +976,7 @@ def cmd_survey(args: argparse.Namespace) -> int:
     import roadprofile as rp
     from roadprofile.app import documents
     from roadprofile.app.progress import bar
-    from roadprofile.surveying import connect, write_table
+    from roadprofile.survey import connect, write_table
 
     _refuse_us(args)
     if args.workers is not None and args.workers < 1:
