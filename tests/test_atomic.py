@@ -136,7 +136,7 @@ def test_without_o_tmpfile_a_write_is_complete_and_leaves_nothing(tmp_path, no_o
 
 @posix_only
 def test_the_sweep_removes_only_our_files_whose_writer_is_dead(tmp_path, no_o_tmpfile):
-    host = atomic._host()
+    host = atomic.host_id()
     stale = f".rp-{dead_pid()}-{host}-0123abcd.road.csv.tmp"
     alive = f".rp-{os.getpid()}-{host}-0123abcd.road.csv.tmp"  # a write under way
     elsewhere = f".rp-{dead_pid()}-{(int(host, 16) ^ 1):08x}-0123abcd.road.csv.tmp"

@@ -16,7 +16,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import roadprofile as rp
-from roadprofile.io import FORMATS, _common
+from roadprofile.io import FORMATS
+from roadprofile.io.formats import Format, RawProfile
 
 DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
 PROFILE_1 = DATA / "profile_1.txt"
@@ -526,9 +527,9 @@ def test_a_new_format_plugs_into_the_registry_and_receives_v(tmp_path, monkeypat
 
     def reader(path, data, *, v=None):
         seen["v"] = v
-        return _common.RawProfile(elevation=np.array([1.0, 2.0, 3.0]), dx=0.5, start=v)
+        return RawProfile(elevation=np.array([1.0, 2.0, 3.0]), dx=0.5, start=v)
 
-    fake = _common.Format(
+    fake = Format(
         name="fake",
         reader=reader,
         writer=None,

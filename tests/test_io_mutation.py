@@ -23,7 +23,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import roadprofile as rp
-from roadprofile.io import _common
+from roadprofile.io import assemble
 
 EXAMPLES = int(os.environ.get("ROADPROFILE_MUTATION_EXAMPLES", "400"))
 DERANDOMIZE = not os.environ.get("ROADPROFILE_MUTATION_RANDOM")
@@ -200,7 +200,7 @@ def check_read(path: Path, options: dict, *, stream: bool = False) -> None:
         assert profile.n >= 2 and np.isfinite(profile.elevation).all()
         assert np.isfinite(profile.dx) and profile.dx > 0 and np.isfinite(profile.start)
         assert np.isfinite(profile.start + profile.dx * (profile.n - 1))
-        assert profile.n <= _common.MAX_SAMPLES
+        assert profile.n <= assemble.MAX_SAMPLES
         assert set(profile.meta["units_assumed"]) <= {"distance", "elevation"}
         header = profile.meta["header"]
         assert all(isinstance(k, str) and isinstance(v, str) for k, v in header.items())

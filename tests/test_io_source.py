@@ -20,7 +20,8 @@ from hypothesis import strategies as st
 from hypothesis.extra.numpy import arrays
 
 import roadprofile as rp
-from roadprofile.io import _common, crg, delimited, erd, source
+from roadprofile.io import assemble, delimited, erd, fastparse, formats, source
+from roadprofile.io.crg import text as crg_text
 from roadprofile.io.source import Source
 
 
@@ -28,18 +29,18 @@ from roadprofile.io.source import Source
 def tiny(monkeypatch):
     """Blocks of a few bytes, chunks of a few rows, checks over a few samples."""
     monkeypatch.setattr(source, "BLOCK", 7)
-    monkeypatch.setattr(_common, "PARSE_ROWS", 3)
-    monkeypatch.setattr(_common, "BLOCK", 4)
-    monkeypatch.setattr(crg, "_RECORDS", 2)
-    monkeypatch.setattr(_common, "PARALLEL_BYTES", 100)  # ranges parsed by threads
-    monkeypatch.setattr(_common, "_threads", lambda size: max(1, min(4, size // 100)))
+    monkeypatch.setattr(fastparse, "PARSE_ROWS", 3)
+    monkeypatch.setattr(assemble, "BLOCK", 4)
+    monkeypatch.setattr(crg_text, "RECORDS", 2)
+    monkeypatch.setattr(fastparse, "PARALLEL_BYTES", 100)  # ranges parsed by threads
+    monkeypatch.setattr(fastparse, "thread_count", lambda size: max(1, min(4, size // 100)))
 
 
 def careful(monkeypatch):
     """Take the careful path of every reader."""
-    monkeypatch.setattr(delimited, "_fast_table", lambda path, source: None)
-    monkeypatch.setattr(erd, "_fast_channel", lambda *args: None)
-    monkeypatch.setattr(crg, "_fast_text_data", lambda *args: None)
+    monkeypatch.setattr(delimited, "fast_table", lambda path, source: None)
+    monkeypatch.setattr(erd, "fast_channel", lambda *args: None)
+    monkeypatch.setattr(crg_text, "fast_text_data", lambda *args: None)
 
 
 def outcome(path: Path, **options):
@@ -196,11 +197,11 @@ def _plausible_reference(x, z):
     if z.size < 2:
         return True
     with np.errstate(over="ignore", invalid="ignore"):
-        if (np.abs(z - np.median(z)) > _common.MAX_ELEVATION).any():
+        if (np.abs(z - np.median(z)) > assemble.MAX_ELEVATION).any():
             return False
         jump, run = np.abs(np.diff(z)), np.diff(x)
-        bound = np.maximum(_common.MAX_JUMP + _common.MAX_GRADE * run,
-                           _common.SPIKE * np.median(jump))
+        bound = np.maximum(assemble.MAX_JUMP + assemble.MAX_GRADE * run,
+                           assemble.SPIKE * np.median(jump))
     return bool((jump <= bound).all())
 
 
@@ -217,21 +218,21 @@ ELEVATIONS = arrays(
 @settings(max_examples=400, deadline=None)
 @given(z=ELEVATIONS, dx=st.sampled_from([0.25, 1.0, 30.0]), start=st.floats(-1e4, 1e4))
 def test_the_plausibility_check_block_by_block_decides_as_the_whole(z, dx, start):
-    _common.BLOCK, saved = 3, _common.BLOCK
+    assemble.BLOCK, saved = 3, assemble.BLOCK
     try:
-        declared = _common._Declared(start, dx, z.size)
-        surely = _common._surely_plausible(declared, z)
+        declared = assemble.DeclaredGrid(start, dx, z.size)
+        surely = assemble.surely_plausible(declared, z)
         x = start + dx * np.arange(z.size)
-        assert surely == _common._surely_plausible(x, z)
+        assert surely == assemble.surely_plausible(x, z)
     finally:
-        _common.BLOCK = saved
+        assemble.BLOCK = saved
     accepted = _plausible_reference(x, z)
     if surely:
         assert accepted
-    where = _common._Where("row", range(1, z.size + 1))
+    where = assemble.Where("row", range(1, z.size + 1))
     try:
         with np.errstate(over="ignore", invalid="ignore"):
-            _common._check_plausible(x, z, where, path=Path("f"), factor=1.0, unit="m")
+            assemble.check_plausible(x, z, where, path=Path("f"), factor=1.0, unit="m")
     except rp.ProfileError:
         assert not accepted
     else:
@@ -242,16 +243,16 @@ def test_the_plausibility_check_block_by_block_decides_as_the_whole(z, dx, start
 @given(x=arrays(np.float64, st.integers(2, 30), elements=st.sampled_from(
     [0.0, 0.5, 1.0, 1.5, 2.0, np.nan, np.inf, 1e308, -1e308])))
 def test_the_distance_check_block_by_block_refuses_what_the_whole_refuses(x):
-    _common.BLOCK, saved = 3, _common.BLOCK
+    assemble.BLOCK, saved = 3, assemble.BLOCK
     try:
-        where = _common._Where("row", range(1, x.size + 1))
+        where = assemble.Where("row", range(1, x.size + 1))
         try:
-            _common._check_distances(np.sort(x) if x.size % 2 else x, where, Path("f"))
+            assemble.check_distances(np.sort(x) if x.size % 2 else x, where, Path("f"))
             refused = False
         except rp.ProfileError:
             refused = True
     finally:
-        _common.BLOCK = saved
+        assemble.BLOCK = saved
     x = np.sort(x) if x.size % 2 else x
     with np.errstate(over="ignore", invalid="ignore"):
         expected = not (np.isfinite(x).all() and (np.diff(x) > 0).all()
@@ -262,10 +263,10 @@ def test_the_distance_check_block_by_block_refuses_what_the_whole_refuses(x):
 def test_the_checks_of_a_profile_allocate_blocks_not_arrays_of_its_size():
     n = 1_000_000
     z = np.cumsum(np.random.default_rng(2).normal(0, 1e-3, n))
-    raw = _common.RawProfile(elevation=z, dx=0.25, start=0.0)
+    raw = formats.RawProfile(elevation=z, dx=0.25, start=0.0)
     tracemalloc.start()
     try:
-        profile = _common.to_profile(raw, path=Path("road.erd"), dx=None, gaps="error",
+        profile = assemble.to_profile(raw, path=Path("road.erd"), dx=None, gaps="error",
                                      history=[])
         peak = tracemalloc.get_traced_memory()[1]
     finally:
@@ -311,8 +312,8 @@ def test_usual_files_take_the_fast_path(tmp_path, monkeypatch, tiny, suffix, def
 
     monkeypatch.setattr(delimited, "decode_text", fail)
     monkeypatch.setattr(erd, "decode_text", fail)
-    monkeypatch.setattr(erd, "_numbers", fail)
-    monkeypatch.setattr(crg, "_text_data", fail)
+    monkeypatch.setattr(erd, "numbers_by_line", fail)
+    monkeypatch.setattr(crg_text, "text_data", fail)
     profile = rp.read(path, **options)
     np.testing.assert_array_equal(profile.elevation, expected.elevation)
     assert profile.history == expected.history

@@ -20,11 +20,11 @@ class ProfileError(ValueError):
     """Bad input: the message names the file, line or parameter and what was expected."""
 
 
-class _Kept:
+class Kept:
     """Elevations a `Profile` keeps as they are, not copied: the read-only array of another
     profile, or an array a reader made that nothing writes to again (it may keep it for
-    the next channel of the same file, which then shares it read-only). Private to the
-    library."""
+    the next channel of the same file, which then shares it read-only). Internal to the
+    library: not exported from `roadprofile`."""
 
     __slots__ = ("array",)
 
@@ -33,7 +33,7 @@ class _Kept:
 
 
 def _read_only_copy(values: Any, what: str) -> np.ndarray:
-    if isinstance(values, _Kept):
+    if isinstance(values, Kept):
         kept = values.array
         # an array that owns its memory (no writable base behind it), as it is
         if kept.dtype == np.float64 and kept.base is None and kept.flags.c_contiguous:
@@ -211,7 +211,7 @@ class Profile:
         merged = dict(self._meta)
         merged.update(meta or {})
         return Profile(
-            _Kept(self._elevation) if elevation is None else elevation,  # read-only: shared
+            Kept(self._elevation) if elevation is None else elevation,  # read-only: shared
             self._dx if dx is None else dx,
             self._start if start is None else start,
             self._name if name is None else name,

@@ -461,7 +461,7 @@ def _expand(item) -> list[dict]:
 
 
 def _path_key(path: Path) -> list:
-    from roadprofile.io._common import natural_key
+    from roadprofile.io.opening import natural_key
 
     return [natural_key(Path(part)) for part in path.parts]
 

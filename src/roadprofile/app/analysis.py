@@ -467,7 +467,7 @@ def _elevation_unit(profile: Profile) -> str:
 
 
 def _unit_metres(unit: str) -> float:
-    from roadprofile.io._common import UNITS
+    from roadprofile.io.units import UNITS
 
     return UNITS.get(unit.lower(), 1.0)
 

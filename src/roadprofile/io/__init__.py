@@ -1,63 +1,28 @@
-"""Reading and writing profiles: `read`, `write`, `read_passes` over a registry of formats.
+"""Reading and writing profiles: `read`, `read_channels`, `write`, `read_passes` over a
+registry of formats.
 
-Each format (``csv``, ``erd``, ``crg``) is one module with a `FORMAT` record; the
-format of a file is ``format=``, else what its content looks like, else its suffix.
+Each format (``csv``, ``erd``, ``crg``) is one module with a `FORMAT` record
+(`roadprofile.io.registry`); the format of a file is ``format=``, else what its content
+looks like, else its suffix. The entry points here are thin: a file or stream is opened by
+`roadprofile.io.opening`, read by `roadprofile.io.reading` (its table made a `Profile` by
+`roadprofile.io.assemble`), written by `roadprofile.io.writing`.
 """
 
 from __future__ import annotations
 
-import inspect
-import itertools
 import os
-import stat
-from collections.abc import Callable, Iterable, Iterator, Sequence
-from importlib import import_module
+from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
 from typing import Any, BinaryIO
 
-import numpy as np
-
-from roadprofile.io._common import (
-    GAPS,
-    IMPLAUSIBLE,
-    MAX_GAP,
-    Format,
-    assumed_units,
-    check_missing,
-    merge_notes,
-    natural_key,
-    to_profile,
-)
-from roadprofile.io.atomic import (
-    atomic_write,
-    atomic_write_bytes,
-    stream_name,
-    stream_write,
-    stream_write_bytes,
-)
-from roadprofile.io.source import Source
+from roadprofile.io.assemble import MAX_GAP
+from roadprofile.io.opening import is_stream, open_source, pass_files
+from roadprofile.io.reading import fill_options, named_error, read_all_channels, read_profile
+from roadprofile.io.registry import FORMATS
+from roadprofile.io.writing import write_profiles
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["read", "read_channels", "write", "read_passes", "FORMATS", "MAX_GAP"]
-
-# the format modules, each with a FORMAT record, in the order their sniffers are asked:
-# specific formats first, the generic delimited-text sniffer last. A new format is one
-# more name here (before "delimited").
-_FORMAT_MODULES = ("erd", "crg", "delimited")
-
-# format name -> Format, in sniffing order
-FORMATS: dict[str, Format] = {
-    fmt.name: fmt
-    for fmt in (import_module(f"roadprofile.io.{module}").FORMAT for module in _FORMAT_MODULES)
-}
-_SNIFF_BYTES = 4096
-_OPTIONS = ("units", "channel", "v")
-# the parameters of `read`: an error about one of them starts with its name
-_PARAMETERS = (
-    "format", "units", "dx", "channel", "v", "gaps", "max_gap", "missing", "implausible"
-)
-_STREAM = "<stream>"
-_MESSAGE_CHARS = 600  # a longer message (beyond the file name) is cut in the middle
 
 
 def read(
@@ -200,15 +165,15 @@ def read(
     ASCII, OpenCRG ``*`` fields, ...) is read whole and line by line, so that a message
     can name the line at fault; so is a pipe or a stream, read to its end first.
     """
-    source, name = _source(path)
+    source, name = open_source(path)
     label = source.label
     with source:
-        checks = _fill_options(gaps, max_gap, missing, implausible)
+        checks = fill_options(gaps, max_gap, missing, implausible)
         options = {"units": units, "channel": channel, "v": v}
         try:
-            return _read(source, label, name, format, options, dx, checks, _is_stream(path))
+            return read_profile(source, label, name, format, options, dx, checks, is_stream(path))
         except ProfileError as exc:
-            named = _named(str(exc), str(label))
+            named = named_error(str(exc), str(label))
             if named is None:
                 raise
             raise named from exc
@@ -264,143 +229,18 @@ def read_channels(
     >>> sorted(tracks)
     ['LEFT', 'RIGHT']
     """
-    source, stem = _source(path)
+    source, stem = open_source(path)
     label = source.label
     with source:
-        checks = _fill_options(gaps, max_gap, missing, implausible)
-        stream = _is_stream(path)
+        checks = fill_options(gaps, max_gap, missing, implausible)
+        stream = is_stream(path)
         try:
-            return _read_channels(source, label, stem, format, units, dx, checks, stream)
+            return read_all_channels(source, label, stem, format, units, dx, checks, stream)
         except ProfileError as exc:
-            named = _named(str(exc), str(label))
+            named = named_error(str(exc), str(label))
             if named is None:
                 raise
             raise named from exc
-
-
-def _read_channels(source, label, stem, format, units, dx, checks, stream):
-    """`read_channels` of an open source."""
-    # the readers keep what every channel shares (the parsed table) in source.cache
-    source.cache["channels"] = True
-    fmt = _format_for_reading(label, source, format, suffix=not stream)
-    listed = fmt.channels(label, source) if fmt.channels else [("", {})]
-    keys = _unique([key for key, _ in listed])
-    profiles: dict[str, Profile] = {}
-    for key, (_, choice) in zip(keys, listed, strict=True):
-        options = {"units": units, "channel": None, "v": None, **choice}
-        try:
-            profile = _read(source, label, stem, fmt.name, options, dx, checks, stream)
-        except ProfileError as exc:
-            raise ProfileError(f"channel {key!r}: {exc}") from exc
-        key = key or str(profile.meta.get("channel", "elevation"))
-        profiles[key] = profile.derive(
-            step=f"channel {key!r} of {label.name}",
-            name=f"{stem}:{key}",
-            meta={"channel": key},
-        )
-    return _on_one_grid(profiles)
-
-
-def _source(path: Any) -> tuple[Source, str]:
-    """(the content to read, the profile name) of a file name or a binary stream."""
-    if _is_stream(path):
-        data, label = _read_stream(path)
-        name = label.name.strip("<>") if label.name.startswith("<") else label.stem
-        return Source(label, data=data), name
-    label = Path(path)
-    return _open(label), label.stem
-
-
-def _fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dict[str, Any]:
-    """The checked `gaps`, `max_gap`, `missing` and `implausible` options of `read`."""
-    if gaps not in GAPS:
-        raise ProfileError(f"gaps: expected one of {GAPS}, got {gaps!r}")
-    if implausible not in IMPLAUSIBLE:
-        raise ProfileError(f"implausible: expected one of {IMPLAUSIBLE}, got {implausible!r}")
-    try:
-        limit = float(max_gap)
-    except (TypeError, ValueError):
-        limit = float("nan")
-    if isinstance(max_gap, bool) or not limit > 0:  # also NaN
-        raise ProfileError(
-            f"max_gap: expected the longest gap to fill, a positive length in metres (inf for "
-            f"any), got {max_gap!r}"
-        )
-    return {
-        "gaps": gaps,
-        "max_gap": limit,
-        "missing": check_missing(missing),
-        "implausible": implausible,
-    }
-
-
-def _unique(keys: list[str]) -> list[str]:
-    """`keys`, a repeated one with its index appended (``"Elev (1)"``)."""
-    return [key if keys.count(key) == 1 else f"{key} ({i})" for i, key in enumerate(keys)]
-
-
-def _on_one_grid(profiles: dict[str, Profile]) -> dict[str, Profile]:
-    """The channels cut (or, off the grid, interpolated) to the distances all of them cover."""
-    grids = {(p.n, p.dx, p.start) for p in profiles.values()}
-    if len(grids) <= 1:
-        return profiles
-    first = max(profiles.values(), key=lambda p: p.start)
-    stop = min(p.end for p in profiles.values())
-    if stop - first.start < first.dx:
-        raise ProfileError(
-            f"the channels cover no common distances (from {first.start:g} m to {stop:g} m); "
-            f"expected channels along one stretch of road"
-        )
-    n = int(np.floor((stop - first.start) / first.dx + 1e-9)) + 1
-    grid = first.start + first.dx * np.arange(n)
-    step = f"cut to {first.start:g} m to {grid[-1]:g} m, the distances every channel covers"
-    result = {}
-    for key, p in profiles.items():
-        offset = (first.start - p.start) / p.dx
-        if p.dx == first.dx and abs(offset - round(offset)) < 1e-6:
-            i0 = int(round(offset))
-            z = p.elevation[i0 : i0 + n]
-        else:
-            z = np.interp(grid, p.distance, p.elevation)
-            step = f"{step} (interpolated linearly onto the grid of the others)"
-        result[key] = p.derive(z, start=first.start, dx=first.dx, step=step)
-    return result
-
-
-def _named(message: str, where: str) -> ProfileError | None:
-    """The error of `message`, short and naming the file `where`; None if it is already.
-
-    A message about a parameter keeps the parameter's name first.
-    """
-    long = len(message) > _MESSAGE_CHARS + len(where)
-    if where in message and not long:
-        return None
-    if long:  # a value quoted in full: keep the start (the file, the line) and the end
-        half = _MESSAGE_CHARS // 2
-        cut = len(message) - 2 * half
-        message = f"{message[:half]} [... {cut} characters ...] {message[-half:]}"
-    if where in message:
-        return ProfileError(message)
-    if message.split(":", 1)[0] in _PARAMETERS:
-        return ProfileError(f"{message} (reading {where})")
-    return ProfileError(f"{where}: {message}")
-
-
-def _read(source, path, name, format, options, dx, checks, stream) -> Profile:
-    fmt = _format_for_reading(path, source, format, suffix=not stream)
-    for option in _OPTIONS:
-        if options[option] is not None and option not in fmt.options:
-            raise ProfileError(
-                f"{option}: not used by the {fmt.name} format of {path}; leave it out"
-            )
-    # huge numbers in a file overflow to inf on the way; every result is checked for being
-    # finite (an error naming the file), so numpy's overflow warnings would only be noise
-    with np.errstate(over="ignore", invalid="ignore"):
-        raw = fmt.reader(path, source, **{k: options[k] for k in _OPTIONS if k in fmt.options})
-        raw.meta["units_assumed"] = assumed_units(raw.notes)
-        raw.meta.setdefault("header", {})
-        history = [*raw.history, f"read {fmt.name} file {path.name}", *merge_notes(raw.notes)]
-        return to_profile(raw, path=path, dx=dx, history=history, name=name, **checks)
 
 
 def write(
@@ -466,59 +306,7 @@ def write(
     precision, so `read` returns the same elevations, spacing and start (OpenCRG text: to
     1e-18 m below 1 cm; ``data_format="KDBI"``: bit for bit).
     """
-    stream = None if isinstance(path, (str, bytes, os.PathLike)) else path
-    if stream is not None and not callable(getattr(stream, "write", None)):
-        raise ProfileError(f"path: expected a file name or an open stream, got {path!r}")
-    if stream is not None and format is None:
-        raise ProfileError(
-            f"format: required when writing to a stream ({stream_name(stream)}); pass "
-            f"format= (one of {_names()})"
-        )
-    target = stream_name(stream) if stream is not None else Path(os.fsdecode(path))
-    profiles = [profile] if isinstance(profile, Profile) else list(profile)
-    if not profiles or not all(isinstance(p, Profile) for p in profiles):
-        raise ProfileError(f"profile: expected a Profile or a sequence of them, got {profile!r}")
-    fmt = _format_for_writing(Path(target), format)
-    implied = fmt.suffix_options.get(Path(target).suffix.lower(), {}) if stream is None else {}
-    options = {**implied, **options}
-    accepted = _writer_options(fmt)
-    unknown = sorted(set(options) - accepted)
-    if unknown:
-        takes = ", ".join(sorted(accepted)) or "no options"
-        raise ProfileError(
-            f"{', '.join(unknown)}: not an option of the {fmt.name} writer ({takes}) for {target}"
-        )
-    binary, chunks = _content(fmt.writer(profiles, **options))
-    if stream is not None:
-        if binary:
-            stream_write_bytes(stream, chunks)
-        else:
-            stream_write(stream, chunks, newline=fmt.newline)
-        return None
-    if binary:
-        atomic_write_bytes(target, chunks)
-    else:
-        atomic_write(target, chunks, newline=fmt.newline)
-    return target
-
-
-def _content(chunks: Iterable[str] | Iterable[bytes]) -> tuple[bool, Iterator[Any]]:
-    """(True if a writer's chunks are bytes, else text; the chunks, the first included).
-
-    The first chunk is made here, so a writer's checks of its input run before any file
-    is made or any byte goes to a stream.
-    """
-    chunks = iter(chunks)
-    first = next(chunks, None)
-    if first is None:
-        return False, iter(())
-    return isinstance(first, (bytes, bytearray, memoryview)), itertools.chain((first,), chunks)
-
-
-def _writer_options(fmt: Format) -> set[str]:
-    """The keyword-only parameters of a format's writer."""
-    parameters = inspect.signature(fmt.writer).parameters.values()
-    return {p.name for p in parameters if p.kind is inspect.Parameter.KEYWORD_ONLY}
+    return write_profiles(profile, path, format, options)
 
 
 def read_passes(
@@ -552,7 +340,7 @@ def read_passes(
         If there is no file, a file does not read, or the passes differ in spacing (the
         message lists every file with its spacing; ``dx=`` resamples them to one).
     """
-    paths = _pass_files(paths_or_directory)
+    paths = pass_files(paths_or_directory)
     passes = [read(p, **read_kwargs) for p in (progress or iter)(paths)]
     spacings = {p.dx for p in passes}
     if max(spacings) - min(spacings) > 1e-9 * max(spacings):
@@ -563,158 +351,3 @@ def read_passes(
             f"resample every pass onto it"
         )
     return passes
-
-
-# -- helpers ---------------------------------------------------------------------------------
-# what a file that is not a regular file is, by its stat mode
-_NOT_REGULAR = (
-    (stat.S_ISDIR, "a directory"),
-    (stat.S_ISFIFO, "a FIFO (named pipe)"),
-    (stat.S_ISSOCK, "a socket"),
-    (stat.S_ISCHR, "a character device"),
-    (stat.S_ISBLK, "a block device"),
-)
-
-
-def _open(path: Path) -> Source:
-    """The file at `path` to read: a regular file opened, a pipe's content read whole."""
-    try:
-        mode = os.stat(path).st_mode
-        if stat.S_ISFIFO(mode):  # a pipe (`<(zcat run.csv.gz)`, /dev/stdin) or named FIFO
-            data = _not_empty(path, _read_pipe(path), " (a pipe without a writer?)")
-            return Source(path, data=data)
-        # a terminal or a device may never end
-        if not stat.S_ISREG(mode):
-            kind = next((what for test, what in _NOT_REGULAR if test(mode)), "not a regular file")
-            raise ProfileError(f"{path}: {kind}; expected a profile file or a pipe")
-        source = Source(path, file=path)
-    except FileNotFoundError as exc:
-        raise ProfileError(f"{path}: no such file") from exc
-    except IsADirectoryError as exc:
-        raise ProfileError(f"{path}: a directory; expected a profile file") from exc
-    except OSError as exc:
-        raise ProfileError(f"{path}: cannot read: {exc.strerror or exc}") from exc
-    try:
-        if _blank(source):
-            raise ProfileError(f"{path}: empty file; expected a road profile ({_names()})")
-    except BaseException:
-        source.close()
-        raise
-    return source
-
-
-def _blank(source: Source) -> bool:
-    """Whether the content is empty or all white space (read only if it may be: a file
-    that starts or ends otherwise is not)."""
-    if not source.size:
-        return True
-    if not (source.head(1).isspace() and source.pread(1, source.size - 1).isspace()):
-        return False
-    return not any(block.strip() for block in source.blocks())
-
-
-def _not_empty(path: Path, data: bytes, why: str = "") -> bytes:
-    # only a file that starts and ends with white space can be all white space: no copy
-    # of the whole (bytes.strip) for the others
-    blank = not data or (data[:1].isspace() and data[-1:].isspace() and not data.strip())
-    if blank:
-        raise ProfileError(f"{path}: empty file{why}; expected a road profile ({_names()})")
-    return data
-
-
-def _read_pipe(path: Path) -> bytes:
-    """All a pipe's writer sends; at once nothing if it has no writer (it never waits)."""
-    # opened without blocking, a FIFO does not wait for a writer; blocking again, a read
-    # then waits for data while a writer holds it open and ends at once when none does
-    fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK)
-    try:
-        os.set_blocking(fd, True)
-        with os.fdopen(fd, "rb", closefd=False) as stream:
-            return stream.read()
-    finally:
-        os.close(fd)
-
-
-def _is_stream(source: Any) -> bool:
-    return hasattr(source, "read") and not isinstance(source, (str, os.PathLike))
-
-
-def _read_stream(stream: Any) -> tuple[bytes, Path]:
-    """The content of a binary stream and its label: its ``name`` if a str, else <stream>."""
-    name = getattr(stream, "name", None)
-    label = Path(name if isinstance(name, str) and name else _STREAM)
-    try:
-        data = stream.read()
-    except OSError as exc:
-        raise ProfileError(f"{label}: cannot read: {exc.strerror or exc}") from exc
-    if not isinstance(data, bytes | bytearray | memoryview):
-        raise ProfileError(
-            f"{label}: a text stream; expected a binary stream (e.g. sys.stdin.buffer)"
-        )
-    return _not_empty(label, bytes(data)), label
-
-
-def _names() -> str:
-    return ", ".join(FORMATS)
-
-
-def _by_name(format: str) -> Format:
-    fmt = FORMATS.get(str(format).lower())
-    if fmt is None:
-        raise ProfileError(f"format: unknown format {format!r}; expected one of {_names()}")
-    return fmt
-
-
-def _by_suffix(path: Path) -> Format | None:
-    suffix = path.suffix.lower()
-    return next((f for f in FORMATS.values() if suffix in f.suffixes), None)
-
-
-def _format_for_reading(
-    path: Path, source: Source, format: str | None, *, suffix: bool = True
-) -> Format:
-    if format is not None:
-        return _by_name(format)
-    head = source.head(_SNIFF_BYTES)
-    sniffed = next((f for f in FORMATS.values() if f.sniffer(head)), None)
-    fmt = sniffed or (_by_suffix(path) if suffix else None)
-    if fmt is None:
-        where = "the content or the suffix" if suffix else "the content"
-        raise ProfileError(
-            f"{path}: cannot tell the format from {where}; pass format= (one of {_names()})"
-        )
-    return fmt
-
-
-def _format_for_writing(path: Path, format: str | None) -> Format:
-    fmt = _by_name(format) if format is not None else _by_suffix(path)
-    if fmt is None:
-        raise ProfileError(
-            f"{path}: cannot tell the format from the suffix {path.suffix!r}; pass format= "
-            f"(one of {_names()})"
-        )
-    if fmt.writer is None:
-        raise ProfileError(f"format: {fmt.name} files can be read but not written")
-    return fmt
-
-
-def _pass_files(source: Any) -> list[Path]:
-    if isinstance(source, (str, os.PathLike)):
-        root = Path(source)
-        if root.is_dir():
-            known = {s for f in FORMATS.values() for s in f.suffixes}
-            files = [
-                p
-                for p in root.iterdir()
-                if p.is_file() and not p.name.startswith(".") and p.suffix.lower() in known
-            ]
-            if not files:
-                raise ProfileError(
-                    f"{root}: no profile files (suffixes {', '.join(sorted(known))})"
-                )
-            return sorted(files, key=natural_key)
-        return [root]
-    files = [Path(p) for p in source]
-    if not files:
-        raise ProfileError("paths_or_directory: no files given")
-    return files

@@ -278,11 +278,11 @@ def _link(fd: int, directory: Path, name: str) -> str:
 
 
 def _temporary_name(directory: Path, name: str) -> str:
-    writer = f"{os.getpid()}-{_host()}-{secrets.token_hex(4)}"
+    writer = f"{os.getpid()}-{host_id()}-{secrets.token_hex(4)}"
     return os.path.join(directory, f"{_PREFIX}{writer}.{name[:_NAME_CHARS]}.tmp")
 
 
-def _host() -> str:
+def host_id() -> str:
     """8 hex digits naming this host, so only this host's writers are asked if alive."""
     if not _HOST:
         _HOST.append(f"{zlib.crc32(os.fsencode(socket.gethostname())):08x}")
@@ -291,7 +291,7 @@ def _host() -> str:
 
 def _sweep(directory: Path) -> None:
     """Remove our temporary files in `directory` whose writer is no longer alive."""
-    host = _host()
+    host = host_id()
     try:
         with os.scandir(directory) as entries:
             stale = [

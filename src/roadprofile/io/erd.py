@@ -29,24 +29,19 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile.io._common import (
-    LISTED,
-    MIN_VALUE_BYTES,
-    Format,
-    RawProfile,
+from roadprofile.io.fastparse import parse_rows
+from roadprofile.io.formats import Format, RawProfile
+from roadprofile.io.messages import LISTED, clip, listing
+from roadprofile.io.source import MORE, Source
+from roadprofile.io.text import (
     add_header_field,
-    clip,
     decode_text,
     gap_text,
     header_field,
-    listing,
     number,
     parse_gaps,
-    parse_rows,
-    resolve_unit,
-    split_units,
 )
-from roadprofile.io.source import MORE, Source
+from roadprofile.io.units import resolve_unit, split_units
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["FORMAT", "MAGIC"]
@@ -59,6 +54,9 @@ KEYWORDS = ("TITLE", "SHORTNAM", "LONGNAME", "UNITSNAM", "XUNITS", "XSTART")
 HISTORY = "HISTORY"
 # the filled spans [m] of meta["gaps"], "start end, start end" (other readers skip it)
 GAPS = "GAPS"
+# a count the file declares is refused if the file could not hold it: a value in a text file
+# takes at least a digit and a separator
+MIN_VALUE_BYTES = 2
 # keyword lines whose text may be a "key: value" field of meta["header"]
 _COMMENTS = ("COMMENT", "COMMENTS", "NOTE", "NOTES", "REMARK", "REMARKS")
 _SMALLEST = float(np.finfo(np.float64).tiny)
@@ -108,12 +106,12 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
     names = _channel_field(header.get("SHORTNAM"), nchan) or [f"channel {i}" for i in range(nchan)]
     long_names = _channel_field(header.get("LONGNAME"), nchan, width=None)
     index = _pick_channel(path, channel, names, long_names)
-    elevation = None if body is None else _fast_channel(source, body, nrows, nchan, index)
+    elevation = None if body is None else fast_channel(source, body, nrows, nchan, index)
     fast = elevation is not None
     if not fast:  # the careful path, on every line
         if body is not None:
             lines = decode_text(path, source.data, "ERD").splitlines()
-        values = _numbers(path, lines, end, layout)
+        values = numbers_by_line(path, lines, end, layout)
         expected = nrows * nchan
         if values.size < expected:
             raise ProfileError(
@@ -213,7 +211,7 @@ def _head_of(data: bytes, *, complete: bool):
 _NOT_FAST = (b"_", b",", b'"', b"#", b"\x0b", b"\x0c", b"\x00")
 
 
-def _fast_channel(source: Source, start: int, nrows: int, nchan: int, index: int):
+def fast_channel(source: Source, start: int, nrows: int, nchan: int, index: int):
     """Channel `index` of the values after END, for the usual data (`nrows` lines of
     `nchan` numbers, ASCII, space separated, no blank lines), parsed by pandas' C engine as
     they stream from the file; None for anything else (the careful path says what is
@@ -352,7 +350,7 @@ def _channel_field(value: str | None, nchan: int, width: int | None = _KEY_WIDTH
     return columns if len(columns) == nchan and all(columns) else None
 
 
-def _numbers(path: Path, lines: list[str], end: int, layout: int) -> np.ndarray:
+def numbers_by_line(path: Path, lines: list[str], end: int, layout: int) -> np.ndarray:
     body = lines[end + 1 :]
     text = " ".join(body)
     if "_" in text:  # float() and numpy take "2_000" for 2000; a number has no underscore
