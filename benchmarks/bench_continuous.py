@@ -21,7 +21,7 @@ import numpy as np
 
 import roadprofile as rp
 
-ROUGHNESS = importlib.import_module("roadprofile.roughness")
+ROUGHNESS = importlib.import_module("roadprofile.smoothness.iri")
 DX_M = 0.25
 BASE_M = 7.62
 LENGTH_M = 100_000.0

@@ -16,7 +16,7 @@ from scipy import signal
 import roadprofile as rp
 
 iri = rp.iri  # through the package first, so that it keeps the function
-IRI = importlib.import_module("roadprofile.roughness")
+IRI = importlib.import_module("roadprofile.smoothness.iri")
 LENGTH_M = 10_000.0
 SPACINGS_M = (0.05, 0.25)
 

@@ -1,4 +1,4 @@
-"""Tests of roadprofile.certification: repeatability, accuracy and IRI spread of repeat runs."""
+"""Tests of roadprofile.smoothness.certification: repeatability, accuracy, IRI spread of runs."""
 
 import json
 import math
@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.certification import AGGREGATES, Certification, certify
+from roadprofile.smoothness.certification import AGGREGATES, Certification, certify
 
 DX = 0.1
 LENGTH = 200.0

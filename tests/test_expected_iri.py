@@ -9,6 +9,7 @@ from scipy import integrate
 
 import roadprofile as rp
 from roadprofile import ProfileError, iso8608
+from roadprofile.smoothness.iri import iri_filter
 
 K1, K2, C, MU = 653.0, 63.3, 6.0, 0.15  # ASTM E1926's Golden Car, written out again
 V = 80.0 / 3.6  # m/s
@@ -19,7 +20,7 @@ def car_gain(n):
     """|(zs' - zu') / v| per metre of road elevation at spatial frequency n, steady state.
 
     From the two equations of motion per unit sprung mass at s = 2 pi i n v (not from the
-    state-space matrices of roadprofile.roughness), times the 250 mm average's sinc.
+    state-space matrices of roadprofile.smoothness.iri), times the 250 mm average's sinc.
     """
     n = np.atleast_1d(n)
     out = np.empty(n.size)
@@ -35,7 +36,7 @@ def car_gain(n):
 def sine_response(n, dx, length=1500.0, skip=400.0):
     """Amplitude of rp.iri_filter's output on a unit sine road, by least squares."""
     x = np.arange(0.0, length, dx)
-    filtered = rp.roughness.iri_filter(rp.Profile(np.sin(2 * np.pi * n * x + 0.4), dx))
+    filtered = iri_filter(rp.Profile(np.sin(2 * np.pi * n * x + 0.4), dx))
     keep = filtered.distance > skip  # past the start-up transient
     u = 2 * np.pi * n * filtered.distance[keep]
     basis = np.column_stack([np.cos(u), np.sin(u)])

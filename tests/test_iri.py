@@ -11,7 +11,7 @@ from scipy.integrate import solve_ivp
 
 import roadprofile as rp
 
-IRI = importlib.import_module("roadprofile.roughness")
+IRI = importlib.import_module("roadprofile.smoothness.iri")
 iri, hri, mri = rp.iri, rp.hri, rp.mri
 
 K1, K2, C, MU = 653.0, 63.3, 6.0, 0.15  # the Golden Car, written out again on purpose

@@ -9,7 +9,7 @@ from scipy import interpolate, signal, stats
 
 import roadprofile as rp
 from roadprofile.passes import align, average, repeatability
-from roadprofile.roughness import iri_filter
+from roadprofile.smoothness.iri import iri_filter
 
 DX = 0.25
 # true road position of recorded distance 0 in each pass [m]: 2.52 and -3.48 samples

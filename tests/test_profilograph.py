@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.profilograph import FRAMES, trace
+from roadprofile.smoothness.profilograph import FRAMES, trace
 from roadprofile.unitsystem import FT_PER_M, IN_PER_M, IN_PER_MI_PER_M_PER_KM
 
 DX = 0.01

@@ -11,7 +11,7 @@ from scipy.linalg import expm
 
 import roadprofile as rp
 
-RN = importlib.import_module("roadprofile.ridenumber")
+RN = importlib.import_module("roadprofile.smoothness.ridenumber")
 ride_number = rp.ride_number
 
 K1, K2, C, MU = 5120.0, 390.0, 17.0, 0.036  # the RN quarter car, written out again on purpose

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.straightedging import gaps_under
+from roadprofile.smoothness.straightedge import gaps_under
 from roadprofile.unitsystem import FT_PER_M, IN_PER_M
 
 DX = 0.01
@@ -43,7 +43,8 @@ def test_a_dip_narrower_than_the_straightedge_gives_its_depth(method):
 
 
 def test_a_one_sample_exceedance_is_one_sample_spacing_long():
-    # each sample stands for the dx around it (roadprofile.stretches): one sample is dx long
+    # each sample stands for the dx around it (roadprofile.smoothness.stretches): one sample
+    # is dx long
     z = _flat()
     x = np.arange(z.size) * DX
     z[np.isclose(x, 12.0)] = -0.004

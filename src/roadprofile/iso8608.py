@@ -868,7 +868,7 @@ def iri_response(n: Any, *, dx: float | None = None) -> np.ndarray:
        longitudinal road profile. Transportation Research Record 1501 (the IRI's gain as a
        function of wavenumber).
     """
-    from roadprofile import roughness
+    from roadprofile.smoothness import iri as roughness
 
     n = np.asarray(n, dtype=np.float64)
     if not np.isfinite(n).all() or (n < 0).any():

@@ -569,7 +569,7 @@ _IRI_COLUMNS = ("iri_correlation", "iri_shift_m", "iri_i_m_per_km", "iri_j_m_per
 def _iri_comparison(pair: _Pair) -> dict[str, float]:
     """ProVAL's IRI-filtered cross-correlation of the pair, the lag it finds and both IRIs."""
     # imported here: roughness imports pandas, which `align` and `average` do not need
-    from roadprofile.roughness import iri_filter
+    from roadprofile.smoothness.iri import iri_filter
 
     try:
         p = iri_filter(Profile(pair.za, pair.dx)).elevation
@@ -641,7 +641,7 @@ def repeatability(passes: Sequence[Profile], *, max_shift: float = 2.0):
     -----
     The IRI-filtered comparison (Karamihas 2004, as ProVAL and AASHTO R 56 use it): pass j
     is put on pass i's grid with ``shift_m`` (found as `align` finds it), both overlaps are
-    run through the IRI filter (`roadprofile.roughness.iri_filter`: the Golden Car at
+    run through the IRI filter (`roadprofile.smoothness.iri.iri_filter`: the Golden Car at
     80 km/h on the slope over the 250 mm base; output the suspension rate Z1 - Z3, which
     weighs each wavelength as the IRI does), and their agreement is rated by
 

@@ -472,15 +472,15 @@ def iri(series_or_values, ax=None, *, overall: float | None = None, segment_leng
     Parameters
     ----------
     series_or_values : pandas.Series or array_like
-        IRI values [m/km]: the Series `roadprofile.roughness(profile, segment_length=...)`
+        IRI values [m/km]: the Series `roadprofile.iri(profile, segment_length=...)`
         returns (an IntervalIndex of distances [m]: each bar spans its interval), a
         Series indexed by segment start distance [m], or plain values.
     ax : matplotlib.axes.Axes, optional
         Where to draw; a new figure when None.
     overall : float, optional
-        The overall IRI [m/km] (``roadprofile.roughness(profile)``). Default: the mean of the
+        The overall IRI [m/km] (``roadprofile.iri(profile)``). Default: the mean of the
         values weighted by their segment lengths (equal to the overall IRI for the Series
-        of `roadprofile.roughness`).
+        of `roadprofile.iri`).
     segment_length : float, optional
         Segment length [m] for plain values or for the last bar of a Series indexed by
         start distance; plain values without it are drawn against the segment number.

@@ -715,7 +715,7 @@ def _pi_in_per_mi(pi_mm_per_km: float) -> float:
 
 def _threshold_m_per_km(threshold: Any) -> float:
     """The localized-roughness threshold of the settings (as given, with its unit) in m/km."""
-    from roadprofile.continuous import _threshold
+    from roadprofile.smoothness.continuous import _threshold
 
     return _threshold(tuple(threshold) if isinstance(threshold, list) else threshold)
 
@@ -1068,8 +1068,8 @@ def _smoothness_methods(analysis) -> dict | None:
     """The parameters the smoothness ran with, and the constants no standard confirmed."""
     if analysis.smoothness is None:
         return None
-    from roadprofile.profilograph import FRAMES
-    from roadprofile.ridenumber import RN_CAR, RN_COEFFICIENT
+    from roadprofile.smoothness.profilograph import FRAMES
+    from roadprofile.smoothness.ridenumber import RN_CAR, RN_COEFFICIENT
 
     settings = analysis.smoothness.settings
     pi = _profilograph_defaults()

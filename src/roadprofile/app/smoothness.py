@@ -186,7 +186,7 @@ def _default(parameter: str):
     """The default of a `roadprofile.profile_index` parameter (one source of the number)."""
     import inspect
 
-    from roadprofile.profilograph import profile_index
+    from roadprofile.smoothness.profilograph import profile_index
 
     return inspect.signature(profile_index).parameters[parameter].default
 

@@ -1,8 +1,8 @@
 """Stretches of a sampled quantity above a limit: the one run finder and stretch table.
 
-Localized roughness (`roadprofile.continuous`), straightedge exceedances
-(`roadprofile.straightedging`) and must-grind bumps and scallops
-(`roadprofile.profilograph`) all list the runs of consecutive samples where a value
+Localized roughness (`roadprofile.smoothness.continuous`), straightedge exceedances
+(`roadprofile.smoothness.straightedge`) and must-grind bumps and scallops
+(`roadprofile.smoothness.profilograph`) all list the runs of consecutive samples where a value
 exceeds a limit; they share this module so that they report a stretch the same way.
 
 The length convention: each sample stands for the ``dx`` around it. A run of ``j``

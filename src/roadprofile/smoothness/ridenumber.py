@@ -17,7 +17,7 @@ from scipy.signal import lfilter
 
 from roadprofile.checks import checked_profile, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.roughness import _overlap, segment_means
+from roadprofile.smoothness.iri import _overlap, segment_means
 from roadprofile.unitsystem import check_units, convert
 
 __all__ = ["RN_CAR", "RN_COEFFICIENT", "ride_number", "rn_filter"]

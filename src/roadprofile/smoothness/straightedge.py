@@ -15,7 +15,7 @@ import pandas as pd
 from roadprofile import unitsystem
 from roadprofile.checks import checked_profile, whole_samples
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.stretches import stretch_table
+from roadprofile.smoothness.stretches import stretch_table
 
 __all__ = ["METHODS", "MIN_SAMPLES", "Straightedge", "straightedge"]
 
@@ -39,7 +39,7 @@ class Straightedge:
         A row per stretch of road where the gap exceeds `tolerance` (for some position of
         the straightedge): ``start_m``, ``end_m``, ``length_m`` (each sample stands for the
         ``dx`` around it: a run of j samples from the first to the last whose gap exceeds
-        it spans their outer edges, ``j * dx``; see `roadprofile.stretches`),
+        it spans their outer edges, ``j * dx``; see `roadprofile.smoothness.stretches`),
         ``max_deviation_m`` (the largest gap there), ``at_m`` (where it is, the first if
         tied), ``filled_m`` (how much of the stretch rests on filled dropouts).
         In US units ``_ft`` for distances and ``max_deviation_in``.

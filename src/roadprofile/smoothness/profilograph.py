@@ -17,8 +17,8 @@ import pandas as pd
 from roadprofile import gaps, unitsystem
 from roadprofile.checks import checked_profile
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.straightedging import base_samples, gaps_under
-from roadprofile.stretches import runs, stretch_table
+from roadprofile.smoothness.straightedge import base_samples, gaps_under
+from roadprofile.smoothness.stretches import runs, stretch_table
 
 __all__ = ["FRAMES", "ProfileIndex", "profile_index", "trace"]
 
@@ -65,7 +65,8 @@ class ProfileIndex:
         edge; ``_in`` in US units), ``side`` (+1 above, -1 below the band).
     bumps : pandas.DataFrame
         The must-grind bumps: ``start_m``, ``end_m``, ``length_m`` (the outer edges of the
-        samples above the template, ``length = count * dx``, see `roadprofile.stretches`),
+        samples above the template, ``length = count * dx``, see
+        `roadprofile.smoothness.stretches`),
         ``height_m`` (the trace above the template's base line), ``at_m``, ``filled_m``.
     trace : Profile
         The profilograph trace [m] (always SI), sample i at the recorder wheel's distance.
@@ -159,7 +160,8 @@ def _length(value, name: str, *, zero: bool = False) -> float:
 def _scallops(t: np.ndarray, x: np.ndarray, band: float, min_height: float, min_width: float):
     """Scallops of `t` outside ``mean(t) +- band / 2``: rows (start, end, height, side).
 
-    A scallop of j samples spans their outer edges, ``j * dx`` (`roadprofile.stretches`).
+    A scallop of j samples spans their outer edges, ``j * dx``
+    (`roadprofile.smoothness.stretches`).
     """
     centre = t.mean()
     dx = x[1] - x[0]

@@ -19,7 +19,7 @@ import pandas as pd
 from roadprofile.checks import positive
 from roadprofile.passes import repeatability
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.roughness import INIT_LENGTH_M, iri
+from roadprofile.smoothness.iri import INIT_LENGTH_M, iri
 
 __all__ = ["AGGREGATES", "Certification", "certify"]
 

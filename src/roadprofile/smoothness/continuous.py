@@ -14,8 +14,8 @@ import pandas as pd
 
 from roadprofile.checks import checked_profile, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.roughness import _run
-from roadprofile.stretches import stretch_table
+from roadprofile.smoothness.iri import _run
+from roadprofile.smoothness.stretches import stretch_table
 from roadprofile.unitsystem import IN_PER_MI_PER_M_PER_KM, check_units, convert
 
 __all__ = ["MIN_WINDOW_SAMPLES", "THRESHOLD_UNITS", "iri_continuous", "localized_roughness"]
@@ -190,7 +190,7 @@ def localized_roughness(
         ``start_m``, ``end_m``, ``length_m`` [m]: the stretch of the continuous-IRI trace
         above the threshold; each value stands for the ``dx`` around its window centre, so
         a stretch of ``j`` consecutive values is ``j * dx`` long (the convention of
-        `roadprofile.stretches`, shared with straightedge exceedances and bumps).
+        `roadprofile.smoothness.stretches`, shared with straightedge exceedances and bumps).
         ``peak_iri_m_per_km`` and ``peak_at_m``: its highest continuous IRI and where (the
         first, if tied).
         ``filled_m`` [m]: how much of the road those values were computed from (the stretch
