@@ -21,7 +21,7 @@ import numpy as np
 
 import roadprofile as rp
 
-ROUGHNESS = importlib.import_module("roadprofile.smoothness.iri")
+QUARTERCAR = importlib.import_module("roadprofile.smoothness.quartercar")
 DX_M = 0.25
 BASE_M = 7.62
 LENGTH_M = 100_000.0
@@ -45,7 +45,7 @@ def best_of(repeats: int, function, *args, **kwargs) -> tuple[float, object]:
 
 def per_window_loop(profile: rp.Profile) -> list[float]:
     """The same one-run quarter car, then every window's mean by a plain Python loop."""
-    out, _ = ROUGHNESS._run(profile, 80.0)
+    out, _ = QUARTERCAR.run(profile, speed_kmh=80.0)
     rectified = (np.abs(out) * 1000.0).tolist()
     m = int(np.floor(BASE_M / profile.dx + 0.5))
     return [sum(rectified[j : j + m]) / m for j in range(len(rectified) - m + 1)]
@@ -53,7 +53,7 @@ def per_window_loop(profile: rp.Profile) -> list[float]:
 
 def per_window_numpy(profile: rp.Profile) -> list[float]:
     """As `per_window_loop`, each window's IRI as ``rectified[j:j+m].mean()`` (numpy)."""
-    out, _ = ROUGHNESS._run(profile, 80.0)
+    out, _ = QUARTERCAR.run(profile, speed_kmh=80.0)
     rectified = np.abs(out) * 1000.0
     m = int(np.floor(BASE_M / profile.dx + 0.5))
     return [float(rectified[j : j + m].mean()) for j in range(rectified.size - m + 1)]

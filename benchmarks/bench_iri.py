@@ -16,7 +16,7 @@ from scipy import signal
 import roadprofile as rp
 
 iri = rp.iri  # through the package first, so that it keeps the function
-IRI = importlib.import_module("roadprofile.smoothness.iri")
+QUARTERCAR = importlib.import_module("roadprofile.smoothness.quartercar")
 LENGTH_M = 10_000.0
 SPACINGS_M = (0.05, 0.25)
 
@@ -53,7 +53,7 @@ def slopes_and_start(profile: rp.Profile) -> tuple[np.ndarray, list[float]]:
 
 def plain_loop(profile: rp.Profile) -> float:
     """Sayers' loop in plain Python floats (the Fortran of ASTM E1926 X2, line for line)."""
-    st, pr = (m.tolist() for m in IRI.state_transition(profile.dx))
+    st, pr = (m.tolist() for m in QUARTERCAR.state_transition(profile.dx))
     slopes, (z1, z2, z3, z4) = slopes_and_start(profile)
     total = 0.0
     for s in slopes.tolist():
@@ -69,7 +69,7 @@ def plain_loop(profile: rp.Profile) -> float:
 
 def with_dlsim(profile: rp.Profile) -> float:
     """scipy.signal.dlsim on (ST, PR, [1, 0, -1, 0], 0); its y[i] is C x[i], so shift by one."""
-    st, pr = IRI.state_transition(profile.dx)
+    st, pr = QUARTERCAR.state_transition(profile.dx)
     slopes, x0 = slopes_and_start(profile)
     system = (st, pr[:, None], np.array([[1.0, 0.0, -1.0, 0.0]]), np.zeros((1, 1)), profile.dx)
     _, y, _ = signal.dlsim(system, np.append(slopes, 0.0), x0=x0)
@@ -78,7 +78,7 @@ def with_dlsim(profile: rp.Profile) -> float:
 
 def with_ss2tf(profile: rp.Profile) -> float:
     """lfilter on the 4th-order transfer function of the same system (ss2tf), for accuracy."""
-    st, pr = IRI.state_transition(profile.dx)
+    st, pr = QUARTERCAR.state_transition(profile.dx)
     slopes, x0 = slopes_and_start(profile)
     c = np.array([[1.0, 0.0, -1.0, 0.0]])
     num, den = signal.ss2tf(st, pr[:, None], c, np.zeros((1, 1)))
@@ -97,8 +97,8 @@ def main() -> None:
     print("-" * len(header))
     for dx in SPACINGS_M:
         profile = road(LENGTH_M, dx)
-        IRI._exact_discretisation.cache_clear()
-        IRI._sections.cache_clear()
+        QUARTERCAR.exact_discretisation.cache_clear()
+        QUARTERCAR.sections.cache_clear()
         cold, _ = best_of(1, iri, profile)
         ours, value = best_of(20, iri, profile)
         rows = [

@@ -6,7 +6,7 @@ import pytest
 
 import roadprofile as rp
 from roadprofile.gaps import filled_length
-from roadprofile.smoothness.iri import state_transition
+from roadprofile.smoothness.quartercar import state_transition
 
 IN_PER_MI = 63.36  # 1 m/km in in/mi, written out again on purpose
 FT = 0.3048

@@ -12,6 +12,7 @@ from scipy.integrate import solve_ivp
 import roadprofile as rp
 
 IRI = importlib.import_module("roadprofile.smoothness.iri")
+QUARTERCAR = importlib.import_module("roadprofile.smoothness.quartercar")
 iri, hri, mri = rp.iri, rp.hri, rp.mri
 
 K1, K2, C, MU = 653.0, 63.3, 6.0, 0.15  # the Golden Car, written out again on purpose
@@ -34,7 +35,7 @@ def base_samples(dx):
 
 def plain_loop(profile: rp.Profile, speed_kmh=80.0) -> np.ndarray:
     """Sayers' algorithm as printed: one 4x4 step per slope sample, output Z1 - Z3."""
-    st_, pr = IRI.state_transition(profile.dx, speed_kmh=speed_kmh)
+    st_, pr = QUARTERCAR.state_transition(profile.dx, speed_kmh=speed_kmh)
     z, dx, k = profile.elevation, profile.dx, base_samples(profile.dx)
     i11 = int(round(11.0 / dx))
     s0 = (z[i11] - z[0]) / (i11 * dx)
@@ -73,12 +74,12 @@ def test_transition_matrix_matches_published_coefficients_for_250_mm():
             [3.335013, 0.3376467, -39.12762, 0.4347564],
         ]
     )
-    st_, _ = IRI.state_transition(0.25)
+    st_, _ = QUARTERCAR.state_transition(0.25)
     np.testing.assert_allclose(st_, published_st, rtol=1e-6)
 
 
 def test_input_vector_matches_published_coefficients_for_250_mm():
-    _, pr = IRI.state_transition(0.25)
+    _, pr = QUARTERCAR.state_transition(0.25)
     np.testing.assert_allclose(pr[1:], [1.388776, 0.2275968, 35.79262], rtol=1e-6)
     # PR1 = (A^-1 (ST - I) B)_1 loses digits to cancellation in the single precision the
     # published table was computed in (float32 gives 0.0054761 to 0.0054763): 2e-5 here
@@ -91,7 +92,7 @@ def test_input_vector_is_the_zero_order_hold_formula():
     )
     b = np.array([0, 0, 0, K1 / MU])
     for dx in (0.01, 0.05, 0.25, 1.0):
-        st_, pr = IRI.state_transition(dx)
+        st_, pr = QUARTERCAR.state_transition(dx)
         np.testing.assert_allclose(pr, np.linalg.solve(a, (st_ - np.eye(4)) @ b), rtol=1e-9)
 
 

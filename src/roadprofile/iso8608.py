@@ -868,26 +868,26 @@ def iri_response(n: Any, *, dx: float | None = None) -> np.ndarray:
        longitudinal road profile. Transportation Research Record 1501 (the IRI's gain as a
        function of wavenumber).
     """
-    from roadprofile.smoothness import iri as roughness
+    from roadprofile.smoothness import quartercar
 
     n = np.asarray(n, dtype=np.float64)
     if not np.isfinite(n).all() or (n < 0).any():
         raise ProfileError("n: expected finite spatial frequencies >= 0 in cycles/m")
-    speed = roughness.IRI_SPEED_KMH / 3.6
+    speed = quartercar.IRI_SPEED_KMH / 3.6
     if dx is None:
-        a, b = roughness._golden_car_ode()
+        a, b = quartercar.ode()
         s = 2j * np.pi * n.ravel() * speed
         rhs = np.broadcast_to(b, (s.size, 4))[..., None].astype(complex)
         state = np.linalg.solve(s[:, None, None] * np.eye(4) - a, rhs)[..., 0]
-        car = (state @ roughness._OUTPUT).reshape(n.shape)
-        base = roughness.BASE_LENGTH_M
+        car = (state @ quartercar.OUTPUT).reshape(n.shape)
+        base = quartercar.BASE_LENGTH_M
         return car * np.expm1(2j * np.pi * n * base) / base
     dx = checks.positive(dx, "dx", "spacing in metres")
-    k = max(1, checks.whole_samples(roughness.BASE_LENGTH_M, dx))
+    k = max(1, checks.whole_samples(quartercar.BASE_LENGTH_M, dx))
     back = np.exp(-2j * np.pi * n * dx)  # z^-1 on the unit circle
     car = sum(
         (num[0] + num[1] * back) / (den[0] + den[1] * back + den[2] * back**2)
-        for num, den in roughness._sections(dx / speed)
+        for num, den in quartercar.sections(dx / speed)
     )
     return car * np.expm1(2j * np.pi * n * k * dx) / (k * dx)
 

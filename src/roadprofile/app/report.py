@@ -715,7 +715,7 @@ def _pi_in_per_mi(pi_mm_per_km: float) -> float:
 
 def _threshold_m_per_km(threshold: Any) -> float:
     """The localized-roughness threshold of the settings (as given, with its unit) in m/km."""
-    from roadprofile.smoothness.continuous import _threshold
+    from roadprofile.smoothness.continuous import parse_threshold as _threshold
 
     return _threshold(tuple(threshold) if isinstance(threshold, list) else threshold)
 

@@ -19,7 +19,8 @@ import pandas as pd
 from roadprofile.checks import positive
 from roadprofile.passes import repeatability
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.smoothness.iri import INIT_LENGTH_M, iri
+from roadprofile.smoothness.iri import iri
+from roadprofile.smoothness.quartercar import INIT_LENGTH_M
 
 __all__ = ["AGGREGATES", "Certification", "certify"]
 

@@ -14,11 +14,17 @@ import pandas as pd
 
 from roadprofile.checks import checked_profile, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.smoothness.iri import _run
+from roadprofile.smoothness import quartercar
 from roadprofile.smoothness.stretches import stretch_table
 from roadprofile.unitsystem import IN_PER_MI_PER_M_PER_KM, check_units, convert
 
-__all__ = ["MIN_WINDOW_SAMPLES", "THRESHOLD_UNITS", "iri_continuous", "localized_roughness"]
+__all__ = [
+    "MIN_WINDOW_SAMPLES",
+    "THRESHOLD_UNITS",
+    "iri_continuous",
+    "localized_roughness",
+    "parse_threshold",
+]
 
 #: The shortest window, in slope samples: below this a "continuous IRI" is a few samples of
 #: the suspension rate, not a roughness statistic.
@@ -58,7 +64,7 @@ def _window(profile: Profile, base_length, n_slopes: int, k: int) -> int:
 
 def _continuous(profile: Profile, base_length, speed_kmh) -> tuple[np.ndarray, np.ndarray, int]:
     """(window centres [m], continuous IRI [m/km], window in samples), all in SI."""
-    out, k = _run(checked_profile(profile), speed_kmh)
+    out, k = quartercar.run(checked_profile(profile), speed_kmh=speed_kmh)
     m = _window(profile, base_length, out.size, k)
     rectified = np.abs(out) * 1000.0
     # O(N): window sums as differences of one cumulative sum; the error of the difference
@@ -136,8 +142,24 @@ def iri_continuous(
     return convert(pd.Series(values, index=index, name="iri_m_per_km"), units)
 
 
-def _threshold(threshold) -> float:
-    """A roughness threshold with its unit, as m/km."""
+def parse_threshold(threshold) -> float:
+    """A roughness threshold with its unit, as m/km.
+
+    Parameters
+    ----------
+    threshold : str or (float, str)
+        ``"160 in/mi"``, ``"2.5 m/km"``, ``(2.5, "m/km")``; units in `THRESHOLD_UNITS`.
+
+    Returns
+    -------
+    float
+        The threshold [m/km].
+
+    Raises
+    ------
+    ProfileError
+        If it has no unit (a bare number), an unknown unit, or is not positive.
+    """
     hint = "give it with its unit, e.g. threshold='160 in/mi', '2.5 m/km' or (2.5, 'm/km')"
     units = ", ".join(THRESHOLD_UNITS)
     if isinstance(threshold, str):
@@ -222,7 +244,7 @@ def localized_roughness(
        command line is a default, not a value this library could verify.
     """
     units = check_units(units)
-    limit = _threshold(threshold)
+    limit = parse_threshold(threshold)
     centres, values, m = _continuous(profile, base_length, speed_kmh)
     reach = 0.5 * m * profile.dx  # the road a window centred on a value draws on
     frame = stretch_table(

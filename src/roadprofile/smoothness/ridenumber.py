@@ -6,18 +6,16 @@ filtered slope profile whose RMS is the profile index PI, with ``RN = 5 exp(-160
 
 from __future__ import annotations
 
+from collections import ChainMap
 from collections.abc import Mapping
-from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
 import pandas as pd
-from scipy.linalg import expm
-from scipy.signal import lfilter
 
-from roadprofile.checks import checked_profile, positive, whole_samples
+from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.smoothness.iri import _overlap, segment_means
+from roadprofile.smoothness import quartercar
 from roadprofile.unitsystem import check_units, convert
 
 __all__ = ["RN_CAR", "RN_COEFFICIENT", "ride_number", "rn_filter"]
@@ -29,88 +27,28 @@ RN_CAR = MappingProxyType({"k1": 5120.0, "k2": 390.0, "c": 17.0, "mu": 0.036})
 #: The exponent of the transform ``RN = 5 exp(-RN_COEFFICIENT * PI)``, PI in m/m (= in/in).
 RN_COEFFICIENT = 160.0
 RN_SPEED_KMH = 80.0  # the simulated speed, as for the IRI
-BASE_LENGTH_M = 0.25  # the 250 mm moving average (tyre envelope), as for the IRI
-INIT_LENGTH_M = 11.0  # initial state: the slope over the first 11 m (0.5 s at 80 km/h)
-_OUTPUT = np.array([1.0, 0.0, -1.0, 0.0])  # Z1 - Z3: suspension rate in slope units
-_CAR_KEYS = ("k1", "k2", "c", "mu")
+BASE_LENGTH_M = quartercar.BASE_LENGTH_M  # the 250 mm moving average, as for the IRI
+INIT_LENGTH_M = quartercar.INIT_LENGTH_M  # initial state: the slope over the first 11 m
+_REQUIREMENT = (
+    f"the Ride Number needs at least {INIT_LENGTH_M:g} m (its filter starts from the slope "
+    f"over the first {INIT_LENGTH_M:g} m)"
+)
 
 
 # -- the filter ----------------------------------------------------------------------------
-def _car(car: Mapping[str, float] | None) -> tuple[float, float, float, float]:
-    """(k1, k2, c, mu) of `car`, missing keys from `RN_CAR`; each checked > 0."""
-    given = dict(car or {})
-    unknown = sorted(set(given) - set(_CAR_KEYS))
-    if unknown:
-        raise ProfileError(f"car: unknown parameter(s) {', '.join(unknown)}; expected {_CAR_KEYS}")
-    merged = {**RN_CAR, **given}
-    return tuple(positive(merged[key], f"car[{key!r}]", "number") for key in _CAR_KEYS)
-
-
-def _ode(car: tuple[float, float, float, float]) -> tuple[np.ndarray, np.ndarray]:
-    """Continuous A, B of a quarter car per unit sprung mass; input the profile slope."""
-    k1, k2, c, mu = car
-    a = np.array(
-        [
-            [0.0, 1.0, 0.0, 0.0],
-            [-k2, -c, k2, c],
-            [0.0, 0.0, 0.0, 1.0],
-            [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu],
-        ]
-    )
-    return a, np.array([0.0, 0.0, 0.0, k1 / mu])
-
-
-@lru_cache(maxsize=32)
-def _sections(car: tuple[float, float, float, float], dt: float):
-    """The exact discrete quarter car (slope held over each step) as real 1st/2nd-order sections.
-
-    ``expm`` of ``[[A, B], [0, 0]] dt`` gives ST and PR; in the eigenbasis of A the system
-    splits into modes ``q[i] = lam q[i-1] + g u[i]`` with ``lam = exp(s dt)``, so the output
-    Z1 - Z3 is a sum of independent filters that `lfilter` runs in compiled code and that
-    stay well conditioned for small dx (one 4th-order polynomial would not). A complex
-    pair becomes one real 2nd-order section, a real pole one 1st-order section (the RN
-    car's damping may make a mode overdamped).
-    """
-    a, b = _ode(car)
-    augmented = np.zeros((5, 5))
-    augmented[:4, :4], augmented[:4, 4] = a, b
-    pr = expm(augmented * dt)[:4, 4]
-    poles, vec = np.linalg.eig(a)
-    gain, share = np.linalg.solve(vec, pr), _OUTPUT @ vec
-    sections = []
-    for j, pole in enumerate(poles):
-        lam, cg = np.exp(pole * dt), share[j] * gain[j]
-        if pole.imag > 0:
-            num = np.array([2.0 * cg.real, -2.0 * (cg * np.conj(lam)).real])
-            sections.append((num, np.array([1.0, -2.0 * lam.real, abs(lam) ** 2])))
-        elif pole.imag == 0:
-            sections.append((np.array([cg.real]), np.array([1.0, -lam.real])))
-    return tuple(sections)
-
-
 def _run(profile, *, speed_kmh: float, car, base_length: float) -> tuple[np.ndarray, int]:
-    """Filtered slope [m/m] after each slope sample of `profile`, and the base in samples."""
-    profile = checked_profile(profile)
-    speed = positive(speed_kmh, "speed_kmh", "speed in km/h") / 3.6
-    base_length = positive(base_length, "base_length", "length in metres")
-    parameters = _car(car)
-    i0 = max(1, whole_samples(INIT_LENGTH_M, profile.dx))
-    if i0 > profile.n - 1:
-        label = f"profile {profile.name!r}" if profile.name else "profile"
-        raise ProfileError(
-            f"{label}: {profile.length:g} m long; the Ride Number needs at least "
-            f"{INIT_LENGTH_M:g} m (its filter starts from the slope over the first "
-            f"{INIT_LENGTH_M:g} m)"
-        )
-    z = profile.elevation
-    s0 = (z[i0] - z[0]) / (i0 * profile.dx)
-    k = max(1, whole_samples(base_length, profile.dx))
-    slope = (z[k:] - z[:-k]) / (k * profile.dx)  # the slope of the moving average
-    out = np.zeros(slope.size)
-    # from rest on slope - s0 equals starting at Z1 = Z3 = s0 on the slope itself
-    for num, den in _sections(parameters, profile.dx / speed):
-        out += lfilter(num, den, slope - s0)
-    return out, k
+    """Filtered slope [m/m] after each slope sample of `profile`, and the base in samples.
+
+    The quarter car of `quartercar.run` with the RN's parameters: `car` overrides `RN_CAR`
+    (an unknown key is refused there), started from the slope over the first 11 m.
+    """
+    return quartercar.run(
+        profile,
+        speed_kmh=speed_kmh,
+        car=ChainMap(car or {}, RN_CAR),
+        base_length=base_length,
+        requirement=_REQUIREMENT,
+    )
 
 
 def rn_filter(
@@ -245,7 +183,7 @@ def ride_number(
     """
     coefficient = positive(coefficient, "coefficient", "number")
     options = {"speed_kmh": speed_kmh, "car": car, "base_length": base_length}
-    tracks = [profile] if right is None else list(_overlap(profile, right))
+    tracks = [profile] if right is None else list(quartercar.overlap(profile, right))
     runs = [_run(track, **options) for track in tracks]
     units = check_units(units)
     if segment_length is None:
@@ -273,4 +211,4 @@ def _per_segment(profile: Profile, squared: np.ndarray, k: int, segment_length):
             f"segment_length: {length:g} m is longer than the profile ({profile.length:g} m); "
             "omit segment_length for the overall Ride Number"
         )
-    return segment_means(profile, squared, k, segment_length)
+    return quartercar.segment_means(profile, squared, k, segment_length)

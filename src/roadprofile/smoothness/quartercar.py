@@ -1,0 +1,377 @@
+"""The quarter car, written once: the IRI's Golden Car (ASTM E1926) and the RN filter (E1489).
+
+Parameters, ODE, exact discretisation, filter sections; `run`; `overlap`, `segment_means`.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from functools import lru_cache
+from types import MappingProxyType
+
+import numpy as np
+from scipy.linalg import expm
+from scipy.signal import lfilter
+
+from roadprofile.checks import checked_profile, positive, whole_samples
+from roadprofile.profile import Profile, ProfileError
+
+__all__ = [
+    "BASE_LENGTH_M",
+    "CAR_KEYS",
+    "GOLDEN_CAR",
+    "INIT_LENGTH_M",
+    "IRI_REQUIREMENT",
+    "IRI_SPEED_KMH",
+    "OUTPUT",
+    "exact_discretisation",
+    "ode",
+    "overlap",
+    "parameters",
+    "run",
+    "sections",
+    "segment_means",
+    "speed_ms",
+    "state_transition",
+]
+
+# The Golden Car of the IRI, per unit sprung mass (WTP-46, ASTM E1926):
+# k1 tyre stiffness, k2 suspension stiffness [1/s^2], c damping [1/s], mu unsprung/sprung mass.
+GOLDEN_CAR = MappingProxyType({"k1": 653.0, "k2": 63.3, "c": 6.0, "mu": 0.15})
+#: The order of a car's parameters in the tuples `ode`, `sections` and `run` work with.
+CAR_KEYS = ("k1", "k2", "c", "mu")
+IRI_SPEED_KMH = 80.0  # the reference speed that defines the IRI
+BASE_LENGTH_M = 0.25  # the 250 mm moving average that stands in for the tyre's envelope
+INIT_LENGTH_M = 11.0  # the initial state is the profile's slope over its first 11 m
+OUTPUT = np.array([1.0, 0.0, -1.0, 0.0])  # Z1 - Z3: suspension rate in slope units
+OUTPUT.flags.writeable = False
+#: What `run` says a too-short profile lacks, for the IRI (the Ride Number says its own).
+IRI_REQUIREMENT = (
+    f"the IRI needs at least {INIT_LENGTH_M:g} m "
+    "(its initial state is the slope over the first 11 m, ASTM E1926)"
+)
+_GOLDEN = tuple(GOLDEN_CAR[key] for key in CAR_KEYS)
+
+
+# -- the model ---------------------------------------------------------------------------
+def parameters(car: Mapping[str, float]) -> tuple[float, float, float, float]:
+    """(k1, k2, c, mu) of a car given as a mapping of all four, each checked > 0.
+
+    Parameters
+    ----------
+    car : mapping
+        ``k1``, ``k2`` [1/s^2], ``c`` [1/s], ``mu`` per unit sprung mass (e.g. `GOLDEN_CAR`,
+        or a ``collections.ChainMap`` of overrides over a default car).
+
+    Returns
+    -------
+    tuple of float
+        The parameters in the order of `CAR_KEYS`.
+
+    Raises
+    ------
+    ProfileError
+        If a key is unknown or missing, or a value is not a positive number.
+    """
+    given = dict(car)
+    unknown = sorted(set(given) - set(CAR_KEYS))
+    if unknown:
+        raise ProfileError(f"car: unknown parameter(s) {', '.join(unknown)}; expected {CAR_KEYS}")
+    missing = [key for key in CAR_KEYS if key not in given]
+    if missing:
+        raise ProfileError(f"car: missing parameter(s) {', '.join(missing)}; expected {CAR_KEYS}")
+    return tuple(positive(given[key], f"car[{key!r}]", "number") for key in CAR_KEYS)
+
+
+def ode(car: tuple[float, float, float, float] = _GOLDEN) -> tuple[np.ndarray, np.ndarray]:
+    """Continuous state-space A, B of a quarter car, states Z1..Z4, input the profile slope.
+
+    Parameters
+    ----------
+    car : tuple of float, default the Golden Car
+        (k1, k2, c, mu) per unit sprung mass, as `parameters` returns them.
+
+    Returns
+    -------
+    a : ndarray, shape (4, 4)
+    b : ndarray, shape (4,)
+        ``dZ/dt = A Z + B s`` with Z1, Z2 the body's and Z3, Z4 the wheel's displacement and
+        velocity (in slope units at the simulated speed) and s the profile slope.
+
+    References
+    ----------
+    .. [1] ASTM E1926-08, Standard Practice for Computing International Roughness Index of
+       Roads from Longitudinal Profile Measurements, appendix X2 (the computer program).
+    """
+    k1, k2, c, mu = car
+    a = np.array(
+        [
+            [0.0, 1.0, 0.0, 0.0],
+            [-k2, -c, k2, c],
+            [0.0, 0.0, 0.0, 1.0],
+            [k2 / mu, c / mu, -(k1 + k2) / mu, -c / mu],
+        ]
+    )
+    b = np.array([0.0, 0.0, 0.0, k1 / mu])
+    return a, b
+
+
+def speed_ms(speed_kmh: float) -> float:
+    """A simulated speed [km/h], checked > 0, in m/s."""
+    return positive(speed_kmh, "speed_kmh", "speed in km/h") / 3.6
+
+
+def state_transition(
+    dx: float, *, speed_kmh: float = IRI_SPEED_KMH
+) -> tuple[np.ndarray, np.ndarray]:
+    """The exact discrete Golden Car for a profile spacing: ``Z[i+1] = ST @ Z[i] + PR * s[i]``.
+
+    Parameters
+    ----------
+    dx : float
+        Profile spacing [m]; the time step is ``dx / v``.
+    speed_kmh : float, default 80.0
+        Simulated speed [km/h]; 80 km/h defines the IRI.
+
+    Returns
+    -------
+    st : ndarray, shape (4, 4)
+        State transition matrix ``expm(A dt)``.
+    pr : ndarray, shape (4,)
+        Input vector ``A^-1 (ST - I) B`` for a slope held constant over the step, computed
+        without the inverse as the corner of the matrix exponential of ``[[A, B], [0, 0]]``.
+
+    References
+    ----------
+    .. [1] Sayers, M. W., Gillespie, T. D., Paterson, W. D. O. (1986). Guidelines for Conducting
+       and Calibrating Road Roughness Measurements. World Bank Technical Paper 46 (the IRI
+       program, with ST and PR tabulated for dx = 0.25 m).
+    .. [2] ASTM E1926-08, Standard Practice for Computing International Roughness Index of Roads
+       from Longitudinal Profile Measurements, appendix X2 (the computer program).
+    """
+    dx = positive(dx, "dx", "spacing in metres")
+    st, pr = exact_discretisation(dx / speed_ms(speed_kmh))
+    return st.copy(), pr.copy()
+
+
+@lru_cache(maxsize=32)
+def exact_discretisation(
+    dt: float, car: tuple[float, float, float, float] = _GOLDEN
+) -> tuple[np.ndarray, np.ndarray]:
+    """ST = expm(A dt) and PR (slope held over the step) of a quarter car; read-only, cached.
+
+    Cached: profiles share a few spacings, and expm of a 5x5 costs milliseconds when
+    OpenBLAS threads have to wake up on a busy machine. `state_transition` returns copies.
+    """
+    a, b = ode(car)
+    augmented = np.zeros((5, 5))
+    augmented[:4, :4] = a
+    augmented[:4, 4] = b
+    exact = expm(augmented * dt)
+    st, pr = exact[:4, :4], exact[:4, 4]
+    st.flags.writeable = pr.flags.writeable = False
+    return st, pr
+
+
+@lru_cache(maxsize=32)
+def sections(
+    dt: float, car: tuple[float, float, float, float] = _GOLDEN
+) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    """The exact discrete quarter car, slope in, Z1 - Z3 out, as real 1st/2nd-order filters.
+
+    ``expm`` of ``[[A, B], [0, 0]] dt`` gives ST and PR (`exact_discretisation`). In the
+    eigenbasis of A, ``A = V diag(s) V^-1``, the system splits into independent modes
+    ``q[i] = lam q[i-1] + g u[i]`` with the exact eigenvalue ``lam = exp(s dt)`` of ST, the
+    input ``g = V^-1 PR``, and the share ``c q`` of Z1 - Z3 with ``c`` the output row times
+    V. A complex-conjugate pair is the real 2nd-order filter ``2 Re(c g / (1 - lam z^-1))``;
+    a real pole (an overdamped mode, possible for other cars than the Golden Car, whose two
+    pairs are body bounce and wheel hop) a real 1st-order one. Returns (numerator,
+    denominator) per section, for `scipy.signal.lfilter`; well conditioned for small dx,
+    where one 4th-order polynomial would not be.
+    """
+    a, _ = ode(car)
+    poles, vec = np.linalg.eig(a)
+    _, pr = exact_discretisation(dt, car)
+    gain, share = np.linalg.solve(vec, pr), OUTPUT @ vec
+    result = []
+    for j, pole in enumerate(poles):
+        lam, cg = np.exp(pole * dt), share[j] * gain[j]
+        if pole.imag > 0:
+            num = np.array([2.0 * cg.real, -2.0 * (cg * np.conj(lam)).real])
+            result.append((num, np.array([1.0, -2.0 * lam.real, abs(lam) ** 2])))
+        elif pole.imag == 0:
+            result.append((np.array([cg.real]), np.array([1.0, -lam.real])))
+    return tuple(result)
+
+
+# -- running it over a profile -----------------------------------------------------------
+def run(
+    profile: Profile,
+    *,
+    speed_kmh: float = IRI_SPEED_KMH,
+    car: Mapping[str, float] = GOLDEN_CAR,
+    base_length: float = BASE_LENGTH_M,
+    requirement: str = IRI_REQUIREMENT,
+) -> tuple[np.ndarray, int]:
+    """Run a quarter car over a profile: its output Z1 - Z3 [m/m] after each slope sample.
+
+    The one place the quarter car runs: the IRI, MRI/HRI, continuous IRI, localized
+    roughness, the IRI filter and the Ride Number all call it (as ``quartercar.run``).
+
+    Parameters
+    ----------
+    profile : Profile
+        One wheel path, elevations [m] at spacing `dx` [m]; at least 11 m long.
+    speed_kmh : float, default 80.0
+        Simulated speed [km/h].
+    car : mapping, default `GOLDEN_CAR`
+        All four parameters (``k1``, ``k2`` [1/s^2], ``c`` [1/s], ``mu``), see `parameters`.
+    base_length : float, default 0.25
+        The moving average [m] applied before the car (the tyre's envelope).
+    requirement : str
+        What the error says a profile shorter than 11 m lacks (the statistic's name).
+
+    Returns
+    -------
+    out : numpy.ndarray
+        Z1 - Z3 [m/m] after each of the ``n - k`` slope samples.
+    k : int
+        The base in samples, ``max(1, nint(base_length / dx))``.
+
+    Raises
+    ------
+    ProfileError
+        If `profile` is not a Profile or is shorter than 11 m, or a parameter is out of range.
+
+    Notes
+    -----
+    ASTM E1926 / WTP-46: the slope over the base, ``s[i] = (y[i+k] - y[i]) / (k dx)`` (the
+    slope of the moving average); the state starts at Z1 = Z3 = slope over the first 11 m,
+    Z2 = Z4 = 0; it is advanced exactly for a slope held over each step. The recursion is
+    linear and time invariant, so it runs as real `scipy.signal.lfilter` sections in
+    parallel (compiled code; see `sections`): as accurate as the plain 4x4 loop with ST and
+    PR. The initial state (s0, 0, s0, 0) is the car at rest relative to a road of constant
+    slope s0, whose output is 0: so running from it equals running from rest on the slopes
+    minus s0.
+
+    References
+    ----------
+    .. [1] ASTM E1926-08 (2015), Standard Practice for Computing International Roughness
+       Index of Roads from Longitudinal Profile Measurements, appendix X2.
+    .. [2] ASTM E1489-08 (2013), Standard Practice for Computing Ride Number of Roads from
+       Longitudinal Profile Measurements Made by an Inertial Profile Measuring Device.
+    """
+    profile = checked_profile(profile)
+    speed = speed_ms(speed_kmh)
+    base_length = positive(base_length, "base_length", "length in metres")
+    car = parameters(car)
+    s0 = _initial_slope(profile, requirement)
+    k = max(1, whole_samples(base_length, profile.dx))  # 1 (no smoothing) above 1/6 m
+    z = profile.elevation
+    slope = (z[k:] - z[:-k]) / (k * profile.dx)  # = slope of the moving average
+    out = np.zeros(slope.size)
+    for num, den in sections(profile.dx / speed, car):
+        out += lfilter(num, den, slope - s0)
+    return out, k
+
+
+def _initial_slope(profile: Profile, requirement: str) -> float:
+    """The slope over the first 11 m: the initial Z1 = Z3; Z2 = Z4 = 0 (ASTM E1926)."""
+    i11 = max(1, whole_samples(INIT_LENGTH_M, profile.dx))
+    if i11 > profile.n - 1:
+        label = f"profile {profile.name!r}" if profile.name else "profile"
+        raise ProfileError(f"{label}: {profile.length:g} m long; {requirement}")
+    z = profile.elevation
+    return float((z[i11] - z[0]) / (i11 * profile.dx))
+
+
+# -- what its statistics share -----------------------------------------------------------
+def segment_means(profile: Profile, values: np.ndarray, k: int, segment_length):
+    """Mean of a slope-sample statistic per segment, and the segments as an IntervalIndex.
+
+    Parameters
+    ----------
+    profile : Profile
+        The profile the slope samples were computed from.
+    values : numpy.ndarray
+        One value per slope sample (the rectified slope rate of the IRI, the squared output
+        of the Ride Number filter, ...).
+    k : int
+        Samples of the 250 mm base: slope sample ``i`` covers one ``dx`` centred ``k dx / 2``
+        after profile sample ``i``.
+    segment_length : float
+        Segment length [m], from the profile's start; the last segment may be shorter.
+
+    Returns
+    -------
+    means : numpy.ndarray
+    intervals : pandas.IntervalIndex
+        Left-closed, named ``distance_m``: the road each mean was computed over.
+    """
+    import pandas as pd
+
+    try:
+        length = float(segment_length)
+    except (TypeError, ValueError) as exc:
+        raise ProfileError(
+            f"segment_length: expected a length in metres, got {segment_length!r}"
+        ) from exc
+    if not np.isfinite(length) or length < profile.dx:
+        raise ProfileError(
+            f"segment_length: expected a finite length of at least dx = {profile.dx:g} m, "
+            f"got {segment_length!r}"
+        )
+    centre = np.arange(values.size) + 0.5 * k  # [samples from start]
+    index = np.floor(centre * profile.dx / length + 1e-9).astype(np.intp)
+    count = np.bincount(index)
+    total = np.bincount(index, weights=values)
+    used = count > 0
+    first = np.searchsorted(index, np.flatnonzero(used))  # first slope sample of each segment
+    left = profile.start + np.round((first + 0.5 * (k - 1)) * profile.dx, 9)
+    right = left + count[used] * profile.dx
+    intervals = pd.IntervalIndex.from_arrays(left, right, closed="left", name="distance_m")
+    return total[used] / count[used], intervals
+
+
+def overlap(left: Profile, right: Profile) -> tuple[Profile, Profile]:
+    """The two wheel paths cut to their common distance range on their common grid.
+
+    Parameters
+    ----------
+    left, right : Profile
+        Two wheel paths [m] with the same `dx` whose starts differ by whole samples.
+
+    Returns
+    -------
+    tuple of Profile
+        Both cut to the overlap, with the same start and number of samples.
+
+    Raises
+    ------
+    ProfileError
+        If the spacings or the grids differ, or the paths do not overlap.
+    """
+    left, right = checked_profile(left), checked_profile(right)
+    if not np.isclose(left.dx, right.dx, rtol=1e-9, atol=0.0):
+        raise ProfileError(
+            f"left, right: expected the same spacing, got dx = {left.dx:g} m and {right.dx:g} m"
+        )
+    shift = (right.start - left.start) / left.dx
+    if abs(shift - round(shift)) > 1e-6:
+        raise ProfileError(
+            f"left, right: sample grids differ by {(shift % 1) * left.dx:g} m "
+            "(starts must differ by a whole number of samples)"
+        )
+    a, b = max(left.start, right.start), min(left.end, right.end)
+    if b - a < left.dx:
+        raise ProfileError(
+            f"left, right: expected overlapping profiles, got {left.start:g}-{left.end:g} m "
+            f"and {right.start:g}-{right.end:g} m"
+        )
+    left, right = left.segment(a, b), right.segment(a, b)
+    n = min(left.n, right.n)
+    if left.n != n:
+        left = left.segment(left.start, left.start + (n - 1) * left.dx)
+    if right.n != n:
+        right = right.segment(right.start, right.start + (n - 1) * right.dx)
+    return left, right
