@@ -1,0 +1,165 @@
+"""The quarter car written once: every statistic runs `quartercar.run`; summaries from one run."""
+
+import ast
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import roadprofile as rp
+from roadprofile.smoothness import iri as iri_module
+from roadprofile.smoothness import quartercar, ridenumber
+from roadprofile.smoothness.iri import IriSummary, hri_summary, iri_summary, mri_summary
+
+SRC = Path(rp.__file__).parent
+
+
+def random_road(length=230.0, dx=0.1, seed=0, start=0.0, name="") -> rp.Profile:
+    rng = np.random.default_rng(seed)
+    steps = rng.normal(0.0, 2e-3 * np.sqrt(dx), int(round(length / dx)) + 1)
+    return rp.Profile(np.cumsum(steps), dx, start=start, name=name)
+
+
+@pytest.fixture
+def runs(monkeypatch):
+    """The list of profiles `quartercar.run` was called with, counted through a stand-in."""
+    calls = []
+    real = quartercar.run
+
+    def counted(profile, **kwargs):
+        calls.append(profile)
+        return real(profile, **kwargs)
+
+    monkeypatch.setattr(quartercar, "run", counted)
+    return calls
+
+
+LEFT = random_road(seed=1, name="LEFT")
+RIGHT = random_road(seed=2, start=0.3, name="RIGHT")  # overlap cut on a shifted grid
+
+# (what is computed, how often the quarter car must run): one run per wheel path is the
+# minimum, so MRI and a two-path Ride Number need two (HRI runs on the averaged path: one)
+CASES = {
+    "iri": (lambda: rp.iri(LEFT), 1),
+    "iri per segment": (lambda: rp.iri(LEFT, segment_length=50.0), 1),
+    "iri_summary": (lambda: iri_summary(LEFT, segment_length=50.0), 1),
+    "mri": (lambda: rp.mri(LEFT, RIGHT), 2),
+    "mri per segment": (lambda: rp.mri(LEFT, RIGHT, segment_length=50.0), 2),
+    "mri_summary": (lambda: mri_summary(LEFT, RIGHT, segment_length=50.0), 2),
+    "hri": (lambda: rp.hri(LEFT, RIGHT), 1),
+    "hri per segment": (lambda: rp.hri(LEFT, RIGHT, segment_length=50.0), 1),
+    "hri_summary": (lambda: hri_summary(LEFT, RIGHT, segment_length=50.0), 1),
+    "iri_filter": (lambda: iri_module.iri_filter(LEFT), 1),
+    "iri_continuous": (lambda: rp.iri_continuous(LEFT), 1),
+    "localized_roughness": (lambda: rp.localized_roughness(LEFT, threshold="1 m/km"), 1),
+    "ride_number": (lambda: rp.ride_number(LEFT), 1),
+    "ride_number per segment": (lambda: rp.ride_number(LEFT, segment_length=50.0), 1),
+    "ride_number of two paths": (lambda: rp.ride_number(LEFT, right=RIGHT), 2),
+}
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_each_statistic_runs_the_one_quarter_car_as_often_as_needed(runs, case):
+    compute, expected = CASES[case]
+    compute()
+    assert len(runs) == expected
+
+
+def test_the_two_paths_of_mri_each_run_once(runs):
+    rp.mri(LEFT, RIGHT)
+    assert [p.name for p in runs] == ["LEFT", "RIGHT"]
+
+
+def test_iri_summary_equals_the_two_separate_calls_bit_for_bit():
+    for profile, length in [(LEFT, 50.0), (random_road(length=97.3, dx=0.25, seed=5), 20.0)]:
+        summary = iri_summary(profile, segment_length=length)
+        assert isinstance(summary, IriSummary) and type(summary.overall) is float
+        assert summary.overall == rp.iri(profile)
+        pd.testing.assert_series_equal(
+            summary.segments, rp.iri(profile, segment_length=length), check_exact=True
+        )
+        assert summary.segments.name == "iri_m_per_km"
+
+
+def test_iri_summary_passes_the_speed():
+    summary = iri_summary(LEFT, segment_length=50.0, speed_kmh=50.0)
+    assert summary.overall == rp.iri(LEFT, speed_kmh=50.0)
+    assert summary.overall != rp.iri(LEFT)
+
+
+@pytest.mark.parametrize(
+    "summary, separate, name",
+    [(mri_summary, rp.mri, "mri_m_per_km"), (hri_summary, rp.hri, "hri_m_per_km")],
+)
+def test_two_path_summaries_equal_the_two_separate_calls_bit_for_bit(summary, separate, name):
+    got = summary(LEFT, RIGHT, segment_length=50.0)
+    assert type(got.overall) is float and got.overall == separate(LEFT, RIGHT)
+    expected = separate(LEFT, RIGHT, segment_length=50.0)
+    pd.testing.assert_series_equal(got.segments, expected, check_exact=True)
+    assert got.segments.name == name
+
+
+def test_summary_is_frozen():
+    summary = iri_summary(LEFT, segment_length=50.0)
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        summary.overall = 0.0
+
+
+def test_summary_refuses_what_iri_refuses():
+    with pytest.raises(rp.ProfileError, match="segment_length"):
+        iri_summary(LEFT, segment_length="long")
+    with pytest.raises(rp.ProfileError, match="at least 11 m"):
+        iri_summary(random_road(length=5.0), segment_length=1.0)
+
+
+def test_the_ride_number_car_goes_through_the_same_run():
+    out, k = quartercar.run(LEFT, car={"k1": 5120.0, "k2": 390.0, "c": 17.0, "mu": 0.036})
+    filtered = ridenumber.rn_filter(LEFT).elevation
+    assert k == 3 and np.array_equal(out, filtered)  # nint(0.25 / 0.1) samples
+
+
+def test_run_refuses_an_incomplete_or_unknown_car():
+    with pytest.raises(rp.ProfileError, match="missing parameter"):
+        quartercar.run(LEFT, car={"k1": 1.0})
+    with pytest.raises(rp.ProfileError, match="unknown parameter"):
+        quartercar.run(LEFT, car={**quartercar.GOLDEN_CAR, "m": 1.0})
+
+
+def _private_uses(path: Path) -> list[str]:
+    """``from x import _y`` and ``module._y`` (of a module imported by name) in one file."""
+    tree = ast.parse(path.read_text())
+    modules, found = set(), []
+    for node in ast.walk(tree):
+        if isinstance(node, ast.ImportFrom) and node.module != "__future__":
+            for alias in node.names:
+                if alias.name.startswith("_"):
+                    found.append(f"from {node.module} import {alias.name}")
+                modules.add(alias.asname or alias.name)
+        elif isinstance(node, ast.Import):
+            modules.update((alias.asname or alias.name).split(".")[0] for alias in node.names)
+    for node in ast.walk(tree):
+        if (
+            isinstance(node, ast.Attribute)
+            and isinstance(node.value, ast.Name)
+            and node.value.id in modules
+            and node.attr.startswith("_")
+            and not node.attr.startswith("__")
+        ):
+            found.append(f"{node.value.id}.{node.attr}")
+    return found
+
+
+@pytest.mark.parametrize(
+    "path",
+    [*sorted((SRC / "smoothness").glob("*.py")), SRC / "iso8608.py"],
+    ids=lambda p: p.name,
+)
+def test_no_module_uses_another_modules_private_names(path):
+    assert _private_uses(path) == []
+
+
+@pytest.mark.parametrize("path", sorted((SRC / "smoothness").glob("*.py")), ids=lambda p: p.name)
+def test_smoothness_modules_stay_short(path):
+    assert len(path.read_text().splitlines()) <= 600
