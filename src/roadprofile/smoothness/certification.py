@@ -1,8 +1,6 @@
 """Profiler certification: repeated runs of one section judged as AASHTO R 56 and ProVAL do.
 
-`certify` synchronises the runs, rates every pair (repeatability) and every run against a
-reference profile (accuracy) by the IRI-filtered cross-correlation of `passes.repeatability`,
-adds the spread of the runs' IRIs, and gives a pass/fail per criterion.
+`certify`: repeatability and accuracy by IRI-filtered cross-correlation, IRI spread, pass/fail.
 """
 
 from __future__ import annotations

@@ -1,8 +1,6 @@
 """Continuous IRI and localized roughness: the IRI over a window slid along the profile.
 
-`iri_continuous` is ProVAL's "Ride Statistic Continuous" (the roughness profile of Sayers
-1990); `localized_roughness` lists the stretches where it exceeds a threshold, as
-smoothness specifications ask (FHWA: continuous IRI over a 25 ft base length).
+`iri_continuous` (ProVAL's continuous report, Sayers 1990); `localized_roughness` (FHWA 25 ft).
 """
 
 from __future__ import annotations

@@ -1,8 +1,6 @@
 """The California profilograph simulated on a profile: trace, Profile Index, must-grind bumps.
 
-`profile_index` runs a 25 ft profilograph over the profile (ASTM E2955), counts the scallops of
-its trace outside a blanking band per segment (California Test 526, ASTM E1274) and finds the
-bumps a bump template flags for grinding.
+`profile_index`: a 25 ft profilograph (ASTM E2955), scallops (California Test 526), bumps.
 """
 
 from __future__ import annotations

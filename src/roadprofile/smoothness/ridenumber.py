@@ -1,7 +1,6 @@
 """Ride Number (ASTM E1489, NCHRP 1-23): an estimate of rideability on a 0-5 scale.
 
-`ride_number` for one or two wheel paths, overall or per segment; `rn_filter` for the
-filtered slope profile whose RMS is the profile index PI, with ``RN = 5 exp(-160 PI)``.
+`ride_number` for one or two wheel paths; `rn_filter`, whose RMS is PI: ``RN = 5 exp(-160 PI)``.
 """
 
 from __future__ import annotations

@@ -1,7 +1,6 @@
 """The rolling straightedge simulated on a profile: the gap under a straightedge at each position.
 
-`straightedge` lays a straightedge of a given length on the profile at every sample, takes the
-largest gap under it, and lists the stretches of road where that gap exceeds a tolerance.
+`straightedge`: the largest gap at every sample and the stretches where it exceeds a tolerance.
 """
 
 from __future__ import annotations

@@ -1,14 +1,6 @@
 """Stretches of a sampled quantity above a limit: the one run finder and stretch table.
 
-Localized roughness (`roadprofile.smoothness.continuous`), straightedge exceedances
-(`roadprofile.smoothness.straightedge`) and must-grind bumps and scallops
-(`roadprofile.smoothness.profilograph`) all list the runs of consecutive samples where a value
-exceeds a limit; they share this module so that they report a stretch the same way.
-
-The length convention: each sample stands for the ``dx`` around it. A run of ``j``
-consecutive samples ``x[i0] .. x[i1]`` is the stretch ``[x[i0] - dx/2, x[i1] + dx/2]``:
-``start`` and ``end`` are its outer edges and ``length = j * dx = end - start``; a run of
-one sample is ``dx`` long, not 0.
+Shared by localized roughness, straightedge exceedances and profilograph bumps and scallops.
 """
 
 from __future__ import annotations
@@ -77,8 +69,16 @@ def stretch_table(
     Returns
     -------
     pandas.DataFrame
-        Columns ``start_m``, ``end_m``, ``length_m`` (the module's convention: outer edges,
+        Columns ``start_m``, ``end_m``, ``length_m`` (the convention below: outer edges,
         ``length = count * dx``), `column`, `at`, ``filled_m``.
+
+    Notes
+    -----
+    The length convention, shared by localized roughness, straightedge exceedances and
+    must-grind bumps and scallops so that they report a stretch the same way: each sample
+    stands for the ``dx`` around it. A run of ``j`` consecutive samples ``x[i0] .. x[i1]``
+    is the stretch ``[x[i0] - dx/2, x[i1] + dx/2]``: ``start`` and ``end`` are its outer
+    edges and ``length = j * dx = end - start``; a run of one sample is ``dx`` long, not 0.
     """
     first, stop = runs(value > limit)
     half = 0.5 * profile.dx
