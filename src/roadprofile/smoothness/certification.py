@@ -1,8 +1,6 @@
 """Profiler certification: repeated runs of one section judged as AASHTO R 56 and ProVAL do.
 
-`certify` synchronises the runs, rates every pair (repeatability) and every run against a
-reference profile (accuracy) by the IRI-filtered cross-correlation of `passes.repeatability`,
-adds the spread of the runs' IRIs, and gives a pass/fail per criterion.
+`certify`: repeatability and accuracy by IRI-filtered cross-correlation, IRI spread, pass/fail.
 """
 
 from __future__ import annotations
@@ -19,7 +17,8 @@ import pandas as pd
 from roadprofile.checks import positive
 from roadprofile.passes import repeatability
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.roughness import INIT_LENGTH_M, iri
+from roadprofile.smoothness.iri import iri
+from roadprofile.smoothness.quartercar import INIT_LENGTH_M
 
 __all__ = ["AGGREGATES", "Certification", "certify"]
 
