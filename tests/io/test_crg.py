@@ -16,7 +16,7 @@ import roadprofile as rp
 from roadprofile.io import FORMATS
 from roadprofile.io.crg import DEFAULT_WIDTH
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
+DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "measured_profile_sorel"
 PROFILE_1 = DATA / "profile_1.txt"
 PYOPENCRG = "pyopencrg (PyPI: PyOpenCRG) is the independent OpenCRG reader/writer these tests use"
 PYOPENCRG_FORMATS = ("LDFI", "LRFI", "KDBI", "KRBI")

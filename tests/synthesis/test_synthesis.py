@@ -11,7 +11,7 @@ from scipy import integrate
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum, iso8608
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
+DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "measured_profile_sorel"
 
 
 def band_integral(gd_n0, w, lo, hi):

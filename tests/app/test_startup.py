@@ -13,7 +13,7 @@ from pathlib import Path
 
 import pytest
 
-SRC = Path(__file__).resolve().parents[1] / "src"
+SRC = Path(__file__).resolve().parents[2] / "src"
 HEAVY = ("pandas", "scipy.stats", "matplotlib", "statsmodels")
 # what the command line never needs for an analysis or its help: plots, the report, the
 # regression front end (statsmodels.api), and a progress bar when not on a terminal

@@ -10,7 +10,7 @@ import pytest
 import roadprofile as rp
 from roadprofile.app import documents
 from roadprofile.app.cli import SYNTHETIC_DX_M, main
-from test_ride_tracks import assert_rows_are_the_sweep  # the same speeds, (40, 100)
+from tests.vehicle.test_ride_tracks import assert_rows_are_the_sweep  # the same speeds, (40, 100)
 from vehicle.halfcar import HalfCar
 from vehicle.sweep import METRICS, sweep
 

@@ -10,7 +10,7 @@ from scipy import signal
 
 import roadprofile as rp
 from roadprofile import ProfileError, coherence, iso8608, synthesis
-from test_tracks import expected_msc
+from tests.synthesis.test_tracks import expected_msc
 
 
 def quiet(function, *args, **kwargs):
