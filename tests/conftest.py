@@ -7,14 +7,19 @@ import pytest
 
 #: The shared real data beside the repository (``../shared/data``), as CI lays it out.
 SHARED_DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+#: The real measured profile: michalsorel/iri's profile_1, every 0.25 m, absolute elevations.
+MEASURED_PROFILE = SHARED_DATA / "measured_profile_sorel" / "profile_1.txt"
 
 
 @pytest.fixture(scope="session")
 def measured_profile():
-    """The real measured profile (michalsorel/iri's profile_1: 0.25 m, absolute elevations)."""
+    """The real measured profile at its file's one spacing, 0.25 m, from 478 m.
+
+    The one way every test reads it; a test that needs another spacing resamples this.
+    """
     import roadprofile as rp
 
-    path = SHARED_DATA / "measured_profile_sorel" / "profile_1.txt"
+    path = MEASURED_PROFILE
     if not path.exists():
         pytest.skip(f"measured profile absent: {path} (the repo's sibling ../shared)")
     x, z = np.loadtxt(path).T

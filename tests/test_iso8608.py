@@ -1,7 +1,6 @@
 """Tests of roadprofile.iso8608: the published class table, the fit, classification, errors."""
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,8 +8,6 @@ from scipy import signal
 
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum, iso8608
-
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
 
 # ISO 8608, the table of road classes, Gd(n0) [1e-6 m^3] at n0 = 0.1 cycles/m:
 # lower limit, geometric mean, upper limit (A has no lower, H no upper limit)
@@ -79,14 +76,6 @@ def coverage(intervals, truth):
 def short_roads():
     """400 Gaussian roads of 200 m at 0.25 m (3 Welch segments of 100 m)."""
     return gaussian_roads(400, 200.0, 0.25, seed=20)[0]
-
-
-def measured_profile():
-    path = DATA / "profile_1.txt"
-    if not path.exists():
-        pytest.skip(f"measured data not available at {path}")
-    x, z = np.loadtxt(path, unpack=True)
-    return rp.Profile(z, x[1] - x[0], start=x[0], name="profile_1")
 
 
 def test_reference_frequencies_are_iso_8608s():
@@ -240,8 +229,8 @@ def test_classify_returns_the_letter_and_passes_options():
     assert iso8608.classify(spectrum, w=None, fraction=1) == "C"
 
 
-def test_measured_profile_is_class_b_by_fit_and_by_band_pass_variance():
-    profile = measured_profile()
+def test_measured_profile_is_class_b_by_fit_and_by_band_pass_variance(measured_profile):
+    profile = measured_profile
     with pytest.warns(UserWarning, match="too coarse"):
         result = iso8608.fit(profile)
     assert result.band[1] == pytest.approx(2.0)  # Nyquist at 0.25 m

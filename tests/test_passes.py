@@ -1,7 +1,6 @@
 """Tests of roadprofile.passes: alignment, averaging and repeatability of repeat passes."""
 
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -247,7 +246,6 @@ def test_public_names_are_exported():
 
 
 # -- the IRI-filtered cross-correlation (Karamihas 2004, ProVAL) ---------------------------
-SOREL = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
 
 
 def karamihas(p, q):
@@ -390,15 +388,12 @@ def test_passes_shorter_than_11_m_have_nan_iri_columns_and_a_warning():
     assert row.correlation > 0.99  # the elevation comparison still stands
 
 
-def measured_road():
-    path = SOREL / "profile_1.txt"
-    if not path.exists():
-        pytest.skip(f"measured profile not found at {path}")
-    return np.loadtxt(path).T
+def measured_road(measured_profile):
+    return measured_profile.distance, measured_profile.elevation
 
 
-def test_measured_road_windows_are_synchronised_in_the_iri_band():
-    x, z = measured_road()
+def test_measured_road_windows_are_synchronised_in_the_iri_band(measured_profile):
+    x, z = measured_road(measured_profile)
     dx = float(x[1] - x[0])
     first = rp.Profile(z[:1700], dx, x[0], name="first")
     # the same road from 1.5 m further on, its distance counter started at the same 478 m
@@ -411,17 +406,17 @@ def test_measured_road_windows_are_synchronised_in_the_iri_band():
     assert row.iri_i_m_per_km == pytest.approx(rp.iri(common), rel=0.05)
 
 
-def measured_windows():
+def measured_windows(measured_profile):
     """Two windows of the measured road: samples 0-1699 and 6 onward, both recorded as
     starting at 478 m, so features of the second lie 6 samples (1.5 m) further along
     the first. Their grade and long waves differ over their different spans."""
-    x, z = measured_road()
+    x, z = measured_road(measured_profile)
     dx = float(x[1] - x[0])
     return dx, z, rp.Profile(z[:1700], dx, x[0], name="first"), rp.Profile(z[6:], dx, x[0])
 
 
-def test_measured_road_windows_are_aligned_1_5_m_apart():
-    dx, z, first, second = measured_windows()
+def test_measured_road_windows_are_aligned_1_5_m_apart(measured_profile):
+    dx, z, first, second = measured_windows(measured_profile)
     with warnings.catch_warnings():
         warnings.simplefilter("error", RuntimeWarning)  # well inside max_shift, no edge
         aligned = align([first, second])

@@ -4,7 +4,6 @@ import re
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import matplotlib
 
@@ -23,14 +22,6 @@ import roadprofile as rp  # noqa: E402
 from roadprofile import iso8608  # noqa: E402
 from roadprofile import plot as rplot  # noqa: E402
 
-MEASURED = (
-    Path(__file__).resolve().parents[1]
-    / ".."
-    / "shared"
-    / "data"
-    / "measured_profile_sorel"
-    / "profile_1.txt"
-)
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
 
@@ -208,11 +199,8 @@ def test_histogram_without_normal_draws_no_curve(road):
     assert "[m]" in ax.get_xlabel() and "1/m]" in ax.get_ylabel()
 
 
-def test_histogram_of_the_measured_profile_has_its_sturges_groups():
-    if not MEASURED.exists():
-        pytest.skip(f"measured profile not found at {MEASURED}")
-    x, z = np.loadtxt(MEASURED, unpack=True)
-    measured = rp.detrend(rp.Profile(z, x[1] - x[0], x[0], name="profile_1"), "linear")
+def test_histogram_of_the_measured_profile_has_its_sturges_groups(measured_profile):
+    measured = rp.detrend(measured_profile, "linear")
     check_histogram(measured, rplot.histogram(measured))
 
 

@@ -1,6 +1,5 @@
 """Tests of roadprofile.spectrum: Parseval, sine power, white-noise level, bands, errors."""
 
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -9,8 +8,6 @@ from scipy import integrate
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum
 from roadprofile.spectrum import DEFAULT_SEGMENT_LENGTH
-
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
 
 
 def white(n=2**15, dx=0.1, sigma=2e-3, seed=0):
@@ -124,12 +121,9 @@ def test_spectrum_arrays_are_read_only_copies():
         spectrum.gd[0] = 1.0
 
 
-def test_measured_profile_welch_integral_is_its_variance_within_ten_percent():
-    path = DATA / "profile_1.txt"
-    if not path.exists():
-        pytest.skip(f"measured data not available at {path}")
-    x, z = np.loadtxt(path, unpack=True)
-    profile = rp.Profile(z - np.polyval(np.polyfit(x, z, 1), x), 0.25, start=x[0])
+def test_measured_profile_welch_integral_is_its_variance_within_ten_percent(measured_profile):
+    x, z = measured_profile.distance, measured_profile.elevation
+    profile = rp.Profile(z - np.polyval(np.polyfit(x, z, 1), x), measured_profile.dx, start=x[0])
     # one periodogram of the whole (linearly detrended) profile, rectangular window
     spectrum = rp.psd(profile, method="periodogram", window="boxcar", detrend="linear")
     assert spectrum.gd.sum() * spectrum.dn == pytest.approx(np.var(profile.elevation), rel=0.1)

@@ -5,7 +5,6 @@ import math
 import subprocess
 import sys
 import warnings
-from pathlib import Path
 
 import numpy as np
 import pytest
@@ -14,31 +13,17 @@ from scipy import stats
 import roadprofile as rp
 from roadprofile.stats import NORMALITY_TESTS, ProfileStats, describe, histogram, sturges_groups
 
-MEASURED = (
-    Path(__file__).resolve().parents[1]
-    / ".."
-    / "shared"
-    / "data"
-    / "measured_profile_sorel"
-    / "profile_1.txt"
-)
-
 
 def random_profile():
     rng = np.random.default_rng(42)
     return rp.Profile(rng.gamma(4.0, 2e-3, 3000) - 5e-3, 0.25, name="random")
 
 
-def measured_profile():
-    if not MEASURED.exists():
-        pytest.skip(f"measured profile not found at {MEASURED}")
-    x, z = np.loadtxt(MEASURED, unpack=True)
-    return rp.Profile(z, x[1] - x[0], x[0], name="profile_1")
-
-
 @pytest.fixture(params=["random", "measured"])
 def profile(request):
-    return random_profile() if request.param == "random" else measured_profile()
+    if request.param == "random":
+        return random_profile()
+    return request.getfixturevalue("measured_profile")
 
 
 def test_describe_matches_scipy_and_numpy(profile):
@@ -141,8 +126,8 @@ def test_lilliefors_statistic_is_scipy_ks_with_fitted_normal(profile):
     assert 0.0 <= s.normality_pvalue <= 1.0
 
 
-def test_measured_profile_has_13_sturges_groups_and_detrending_lowers_its_std():
-    raw = measured_profile()
+def test_measured_profile_has_13_sturges_groups_and_detrending_lowers_its_std(measured_profile):
+    raw = measured_profile
     s_raw = describe(raw)
     s = describe(rp.detrend(raw))
     assert s.n == 2177

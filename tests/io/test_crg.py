@@ -16,8 +16,6 @@ import roadprofile as rp
 from roadprofile.io import FORMATS
 from roadprofile.io.crg import DEFAULT_WIDTH
 
-DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "measured_profile_sorel"
-PROFILE_1 = DATA / "profile_1.txt"
 PYOPENCRG = "pyopencrg (PyPI: PyOpenCRG) is the independent OpenCRG reader/writer these tests use"
 PYOPENCRG_FORMATS = ("LDFI", "LRFI", "KDBI", "KRBI")
 
@@ -474,9 +472,8 @@ def test_crg_files_are_recognised_by_content_and_suffix(tmp_path, profile):
 
 
 # -- real data -----------------------------------------------------------------------------------
-@pytest.mark.skipif(not PROFILE_1.exists(), reason=f"the measured Sorel profile is not in {DATA}")
-def test_measured_profile_goes_through_crg_unchanged(tmp_path):
-    measured = rp.read(PROFILE_1)
+def test_measured_profile_goes_through_crg_unchanged(tmp_path, measured_profile):
+    measured = measured_profile
     path = rp.write(measured, tmp_path / "sorel.crg")
     back = rp.read(path, v=0.3)
     assert (back.start, back.dx, back.n) == (measured.start, measured.dx, measured.n)

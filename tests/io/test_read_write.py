@@ -17,8 +17,9 @@ from hypothesis.extra.numpy import arrays
 
 import roadprofile as rp
 from roadprofile.io import FORMATS, _common
+from tests.conftest import SHARED_DATA
 
-DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "measured_profile_sorel"
+DATA = SHARED_DATA / "measured_profile_sorel"
 PROFILE_1 = DATA / "profile_1.txt"
 PROFILE_2 = DATA / "profile_2.txt"
 needs_real_data = pytest.mark.skipif(

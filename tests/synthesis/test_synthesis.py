@@ -1,7 +1,5 @@
 """Tests of roadprofile.synthesis: exact variance, target PSD, classified back, seeds, errors."""
 
-from pathlib import Path
-
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -10,8 +8,6 @@ from scipy import integrate
 
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum, iso8608
-
-DATA = Path(__file__).resolve().parents[2] / ".." / "shared" / "data" / "measured_profile_sorel"
 
 
 def band_integral(gd_n0, w, lo, hi):
@@ -179,12 +175,8 @@ def test_measured_spectrum_is_followed_with_its_variance():
     np.testing.assert_allclose(thirds.gd[inside], target(thirds.n[inside]), rtol=0.35)
 
 
-def test_road_from_a_measured_spectrum_has_the_measured_class():
-    path = DATA / "profile_1.txt"
-    if not path.exists():
-        pytest.skip(f"measured data not available at {path}")
-    x, z = np.loadtxt(path, unpack=True)
-    measured = rp.Profile(z, 0.25, start=x[0])
+def test_road_from_a_measured_spectrum_has_the_measured_class(measured_profile):
+    measured = measured_profile
     spectrum = rp.psd(measured, detrend="linear")
     with pytest.warns(UserWarning):
         measured_fit = iso8608.fit(spectrum)
