@@ -1,6 +1,7 @@
 """Fixtures shared by the test modules."""
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -24,6 +25,31 @@ def measured_profile():
         pytest.skip(f"measured profile absent: {path} (the repo's sibling ../shared)")
     x, z = np.loadtxt(path).T
     return rp.Profile(z, float(np.median(np.diff(x))), start=float(x[0]), name="sorel_1")
+
+
+class Result(NamedTuple):
+    """One run of the command line: its exit status and what it wrote."""
+
+    code: int
+    out: str
+    err: str
+
+
+@pytest.fixture
+def cli(capsys):
+    """``roadprofile`` run in this process: ``cli("iri", path, "--json")`` is a `Result`.
+
+    Arguments may be paths or numbers (each is passed as ``str``); ``out`` and ``err`` are
+    what was written since capsys was last read.
+    """
+    from roadprofile.app.cli import main
+
+    def run(*argv) -> Result:
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return Result(code, out, err)
+
+    return run
 
 
 @pytest.fixture

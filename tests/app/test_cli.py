@@ -11,14 +11,8 @@ import roadprofile as rp
 from roadprofile.app.cli import main
 
 
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def test_analyze_without_paths_describes_the_bundled_passes(capsys):
-    code, out, err = run(capsys, "analyze")
+def test_analyze_without_paths_describes_the_bundled_passes(cli):
+    code, out, err = cli("analyze")
     assert code == 0, err
     for label in (
         "pass_1",
@@ -33,8 +27,8 @@ def test_analyze_without_paths_describes_the_bundled_passes(capsys):
         assert label in out
 
 
-def test_analyze_json_matches_the_library(capsys):
-    code, out, _ = run(capsys, "analyze", "--json")
+def test_analyze_json_matches_the_library(cli):
+    code, out, _ = cli("analyze", "--json")
     assert code == 0
     result = json.loads(out)
     passes = rp.datasets.walking_profiler()
@@ -49,13 +43,13 @@ def test_analyze_json_matches_the_library(capsys):
     assert result["repeatability"]["repeatable"] is True
 
 
-def test_analyze_reads_a_single_file(tmp_path, capsys):
+def test_analyze_reads_a_single_file(tmp_path, cli):
     x = np.arange(0, 60, 0.25)
     path = tmp_path / "road.csv"
     path.write_text(
         "distance_m,elevation_mm\n" + "".join(f"{d},{1000 * 0.002 * np.sin(d)}\n" for d in x)
     )
-    code, out, err = run(capsys, "analyze", str(path), "--json")
+    code, out, err = cli("analyze", str(path), "--json")
     assert code == 0, err
     (stats,) = json.loads(out)["profiles"]
     assert stats["label"] == "road"
@@ -63,8 +57,8 @@ def test_analyze_reads_a_single_file(tmp_path, capsys):
     assert stats["peak_to_valley_m"] == pytest.approx(0.004, rel=0.01)
 
 
-def test_missing_file_gives_one_line_on_stderr_and_nonzero_exit(tmp_path, capsys):
-    code, out, err = run(capsys, "analyze", str(tmp_path / "nope.csv"))
+def test_missing_file_gives_one_line_on_stderr_and_nonzero_exit(tmp_path, cli):
+    code, out, err = cli("analyze", str(tmp_path / "nope.csv"))
     assert code != 0
     assert out == ""
     assert len(err.strip().splitlines()) == 1
@@ -85,10 +79,9 @@ def test_bad_file_gives_no_traceback_from_the_installed_command(tmp_path):
     assert len(proc.stderr.strip().splitlines()) == 1
 
 
-def test_synth_writes_a_road_of_the_requested_class(tmp_path, capsys):
+def test_synth_writes_a_road_of_the_requested_class(tmp_path, cli):
     out_file = tmp_path / "road.csv"
-    code, out, err = run(
-        capsys,
+    code, out, err = cli(
         "synth",
         "--class",
         "B",
@@ -112,26 +105,25 @@ def test_synth_writes_a_road_of_the_requested_class(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("suffix", [".erd", ".csv"])
-def test_classify_and_iri_report_what_the_library_computes(tmp_path, capsys, suffix):
+def test_classify_and_iri_report_what_the_library_computes(tmp_path, cli, suffix):
     road = rp.synthesize("C", length=500, dx=0.1, seed=3)
     path = tmp_path / f"road{suffix}"
     rp.write(road, path)
-    code, out, err = run(capsys, "classify", str(path), "--json")
+    code, out, err = cli("classify", str(path), "--json")
     assert code == 0, err
     fit = json.loads(out)["files"][0]["iso8608"]
     expected = rp.iso8608.fit(rp.read(path))
     assert fit["road_class"] == expected.road_class == "C"
     assert fit["gd_n0_ci_low_m3"] < fit["gd_n0_m3"] < fit["gd_n0_ci_high_m3"]
-    code, out, err = run(capsys, "iri", str(path), "--segment", "100", "--json")
+    code, out, err = cli("iri", str(path), "--segment", "100", "--json")
     assert code == 0, err
     (entry,) = json.loads(out)["files"][0]["tracks"]
     assert entry["iri_m_per_km"] == pytest.approx(rp.iri(rp.read(path)), rel=1e-12)
     assert len(entry["iri_segments"]) == 5
 
 
-def test_bad_class_letter_is_one_clear_line(tmp_path, capsys):
-    code, out, err = run(
-        capsys,
+def test_bad_class_letter_is_one_clear_line(tmp_path, cli):
+    code, out, err = cli(
         "synth",
         "--class",
         "Q",
@@ -147,11 +139,11 @@ def test_bad_class_letter_is_one_clear_line(tmp_path, capsys):
     assert not (tmp_path / "x.csv").exists()
 
 
-def test_ride_json_is_the_sweep_of_the_detrended_average(capsys):
+def test_ride_json_is_the_sweep_of_the_detrended_average(cli):
     from vehicle.halfcar import HalfCar
     from vehicle.sweep import sweep
 
-    code, out, err = run(capsys, "ride", "--speeds", "20,120", "--json")
+    code, out, err = cli("ride", "--speeds", "20,120", "--json")
     assert code == 0, err
     result = json.loads(out)
     road = rp.detrend(rp.average(rp.datasets.walking_profiler()), "linear")
@@ -164,13 +156,12 @@ def test_ride_json_is_the_sweep_of_the_detrended_average(capsys):
     assert result["car"]["m_kg"] == 2290
 
 
-def test_ride_reads_car_parameters_from_json_and_toml(tmp_path, capsys):
+def test_ride_reads_car_parameters_from_json_and_toml(tmp_path, cli):
     (tmp_path / "car.json").write_text('{"m": 1500, "k1": 40000}')
     (tmp_path / "car.toml").write_text("m = 1500\nk1 = 40000\n")
     outputs = []
     for name in ("car.json", "car.toml"):
-        code, out, err = run(
-            capsys,
+        code, out, err = cli(
             "ride",
             "--class",
             "B",
@@ -192,45 +183,45 @@ def test_ride_reads_car_parameters_from_json_and_toml(tmp_path, capsys):
     ("content", "fragment"),
     [('{"m": -3}', "m:"), ('{"mass": 3}', "unknown car parameter"), ("{oops", "not valid JSON")],
 )
-def test_ride_rejects_bad_car_files_with_one_line(tmp_path, capsys, content, fragment):
+def test_ride_rejects_bad_car_files_with_one_line(tmp_path, cli, content, fragment):
     path = tmp_path / "car.json"
     path.write_text(content)
-    code, out, err = run(capsys, "ride", "--car", str(path))
+    code, out, err = cli("ride", "--car", str(path))
     assert code != 0
     assert fragment in err
     assert len(err.strip().splitlines()) == 1
 
 
-def test_ride_rejects_bad_speeds(capsys):
-    code, _, err = run(capsys, "ride", "--speeds", "20,fast")
+def test_ride_rejects_bad_speeds(cli):
+    code, _, err = cli("ride", "--speeds", "20,fast")
     assert code != 0
     assert "--speeds" in err
 
 
-def test_analyze_report_writes_the_html_and_says_where(tmp_path, capsys):
+def test_analyze_report_writes_the_html_and_says_where(tmp_path, cli):
     out = tmp_path / "survey.html"
-    code, stdout, err = run(capsys, "analyze", "--report", str(out), "--speeds", "60")
+    code, stdout, err = cli("analyze", "--report", str(out), "--speeds", "60")
     assert code == 0, err
     assert "Repeatability" in stdout and f"Report written to {out}" in stdout
     text = out.read_text(encoding="utf-8")
     assert text.startswith("<!DOCTYPE html>") and "Statistics of the elevations" in text
-    code, stdout, err = run(capsys, "analyze", "--json", "--report", str(out), "--speeds", "60")
+    code, stdout, err = cli("analyze", "--json", "--report", str(out), "--speeds", "60")
     assert code == 0, err
     assert json.loads(stdout)["report"] == str(out)
 
 
-def test_analyze_reading_a_directory_stays_quiet_on_stderr_when_piped(tmp_path, capsys):
+def test_analyze_reading_a_directory_stays_quiet_on_stderr_when_piped(tmp_path, cli):
     for k in (1, 2):
         road = rp.synthesize("B", length=60, dx=0.1, seed=7).segment(k * 0.5, 55 + k * 0.5)
         rp.write(road.derive(step="test", start=0.0), tmp_path / f"pass_{k}.csv")
-    code, out, err = run(capsys, "analyze", str(tmp_path), "--json")
+    code, out, err = cli("analyze", str(tmp_path), "--json")
     assert code == 0, err
     assert err == ""  # no progress bar drawn into a pipe
     labels = [row["label"] for row in json.loads(out)["profiles"]]
     assert labels == ["pass_1", "pass_2", "average"]
 
 
-def test_analyze_of_passes_too_short_for_iri_prints_a_table(tmp_path, capsys):
+def test_analyze_of_passes_too_short_for_iri_prints_a_table(tmp_path, cli):
     with pytest.warns(UserWarning, match="band"):
         road = rp.synthesize("C", length=12, dx=0.05, seed=4)
     paths = []
@@ -238,28 +229,28 @@ def test_analyze_of_passes_too_short_for_iri_prints_a_table(tmp_path, capsys):
         path = tmp_path / f"short_{i}.csv"
         rp.write(road.segment(start, start + 10.0).derive(start=0.0, step="cut"), path)
         paths.append(str(path))
-    code, out, err = run(capsys, "analyze", *paths)
+    code, out, err = cli("analyze", *paths)
     assert code == 0, err
     assert "Repeatability" in out
     assert "the IRI needs at least 11 m" in out  # a note, not a traceback
     assert err == ""
 
 
-def test_analyze_resamples_irregular_input_with_dx(tmp_path, capsys):
+def test_analyze_resamples_irregular_input_with_dx(tmp_path, cli):
     x = np.sort(np.concatenate([[0.0, 30.0], np.random.default_rng(1).uniform(0, 30, 200)]))
     path = tmp_path / "irregular.csv"
     path.write_text("x,z\n" + "".join(f"{d},{0.001 * np.sin(d)}\n" for d in x))
-    code, _, err = run(capsys, "analyze", str(path))
+    code, _, err = cli("analyze", str(path))
     assert code != 0 and "--dx" in err and "dx=" not in err
-    code, out, err = run(capsys, "analyze", str(path), "--dx", "0.25", "--json")
+    code, out, err = cli("analyze", str(path), "--dx", "0.25", "--json")
     assert code == 0, err
     assert json.loads(out)["profiles"][0]["n_samples"] == 121
 
 
-def test_binary_car_file_is_one_clear_line(tmp_path, capsys):
+def test_binary_car_file_is_one_clear_line(tmp_path, cli):
     car = tmp_path / "car.json"
     car.write_bytes(bytes(range(256)))
-    code, _, err = run(capsys, "ride", "--car", str(car))
+    code, _, err = cli("ride", "--car", str(car))
     assert code != 0
     assert "car.json" in err and len(err.strip().splitlines()) == 1
 

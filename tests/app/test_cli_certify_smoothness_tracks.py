@@ -6,13 +6,6 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.app.cli import main
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def noisy_runs(tmp_path, noise_m, count=5, seed=1):
@@ -27,9 +20,9 @@ def noisy_runs(tmp_path, noise_m, count=5, seed=1):
 
 
 # -- certify ------------------------------------------------------------------------------------
-def test_certify_passes_repeatable_runs_and_says_so(tmp_path, capsys):
+def test_certify_passes_repeatable_runs_and_says_so(tmp_path, cli):
     paths, reference = noisy_runs(tmp_path, 0.3e-3)
-    code, out, err = run(capsys, "certify", *paths, "--reference", reference, "--json")
+    code, out, err = cli("certify", *paths, "--reference", reference, "--json")
     assert code == 0, err
     document = json.loads(out)
     expected = rp.certify([rp.read(p) for p in paths], reference=rp.read(reference))
@@ -37,27 +30,27 @@ def test_certify_passes_repeatable_runs_and_says_so(tmp_path, capsys):
     got = {c["criterion"]: c["value"] for c in document["criteria"]}
     want = dict(zip(expected.criteria["criterion"], expected.criteria["value"], strict=True))
     assert got == pytest.approx(want, rel=1e-12)
-    code, out, err = run(capsys, "certify", *paths, "--reference", reference)
+    code, out, err = cli("certify", *paths, "--reference", reference)
     assert "verdict: PASSED" in out and "AASHTO R 56" in out
 
 
-def test_certify_fails_noisy_runs_with_exit_0(tmp_path, capsys):
+def test_certify_fails_noisy_runs_with_exit_0(tmp_path, cli):
     paths, _ = noisy_runs(tmp_path, 3e-3)
-    code, out, err = run(capsys, "certify", *paths)
+    code, out, err = cli("certify", *paths)
     assert code == 0, err
     assert "verdict: FAILED" in out
     assert "NO" in out
 
 
-def test_certify_with_too_few_runs_is_bad_input(tmp_path, capsys):
+def test_certify_with_too_few_runs_is_bad_input(tmp_path, cli):
     paths, _ = noisy_runs(tmp_path, 0.3e-3, count=2)
-    code, out, err = run(capsys, "certify", *paths)
+    code, out, err = cli("certify", *paths)
     assert code == 2 and out == "" and "runs" in err
 
 
-def test_certify_reports_in_us_units(tmp_path, capsys):
+def test_certify_reports_in_us_units(tmp_path, cli):
     paths, _ = noisy_runs(tmp_path, 0.3e-3)
-    code, out, err = run(capsys, "certify", *paths, "--units", "us", "--json")
+    code, out, err = cli("certify", *paths, "--units", "us", "--json")
     assert code == 0, err
     document = json.loads(out)
     si = rp.certify([rp.read(p) for p in paths]).to_dict()
@@ -75,9 +68,9 @@ def read_options():
     return ["--missing", "-9999", "--gaps", "interpolate"]
 
 
-def test_iri_of_a_two_track_file_gives_each_track_and_mri_hri(capsys, two_track):
+def test_iri_of_a_two_track_file_gives_each_track_and_mri_hri(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--segment", "200", "--json")
+    code, out, err = cli("iri", str(path), *read_options(), "--segment", "200", "--json")
     assert code == 0, err
     (entry,) = json.loads(out)["files"]
     got = {t["channel"]: t["iri_m_per_km"] for t in entry["tracks"]}
@@ -93,17 +86,17 @@ def test_iri_of_a_two_track_file_gives_each_track_and_mri_hri(capsys, two_track)
     assert any(f > 0 for f in filled)  # the dropouts are said, per segment
 
 
-def test_iri_of_one_channel_of_a_two_track_file(capsys, two_track):
+def test_iri_of_one_channel_of_a_two_track_file(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--channel", "RIGHT")
+    code, out, err = cli("iri", str(path), *read_options(), "--channel", "RIGHT")
     assert code == 0, err
     assert f"IRI {rp.iri(tracks['RIGHT']):.3f} m/km" in out and "MRI" not in out
 
 
-def test_iri_in_us_units_is_in_inches_per_mile(capsys, two_track):
+def test_iri_in_us_units_is_in_inches_per_mile(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(
-        capsys, "iri", str(path), *read_options(), "--units", "us", "--segment", "200", "--json"
+    code, out, err = cli(
+        "iri", str(path), *read_options(), "--units", "us", "--segment", "200", "--json"
     )
     assert code == 0, err
     (entry,) = json.loads(out)["files"]
@@ -113,35 +106,35 @@ def test_iri_in_us_units_is_in_inches_per_mile(capsys, two_track):
         63.36 * rp.mri(tracks["LEFT"], tracks["RIGHT"]), rel=1e-12
     )
     assert left["iri_segments"][1]["start_ft"] == pytest.approx(200 / 0.3048)
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--units", "us")
+    code, out, err = cli("iri", str(path), *read_options(), "--units", "us")
     assert "in/mi" in out
 
 
-def test_left_and_right_name_the_wheel_paths(tmp_path, capsys, two_track):
+def test_left_and_right_name_the_wheel_paths(tmp_path, cli, two_track):
     _, tracks = two_track
     path = rp.write([tracks["LEFT"], tracks["RIGHT"]], tmp_path / "paths.erd")
     channels = list(rp.read_channels(path))
-    code, out, err = run(capsys, "iri", str(path), "--json")
+    code, out, err = cli("iri", str(path), "--json")
     assert code == 0, err
-    code, out, err = run(
-        capsys, "iri", str(path), "--left", channels[0], "--right", channels[1], "--json"
+    code, out, err = cli(
+        "iri", str(path), "--left", channels[0], "--right", channels[1], "--json"
     )
     assert code == 0, err
     assert json.loads(out)["files"][0]["pair"]["left"] == channels[0]
-    code, out, err = run(capsys, "iri", str(path), "--left", "NOPE", "--right", channels[1])
+    code, out, err = cli("iri", str(path), "--left", "NOPE", "--right", channels[1])
     assert code == 2 and "--left" in err
 
 
-def test_the_bundled_sentinels_are_refused_without_missing(capsys, two_track):
+def test_the_bundled_sentinels_are_refused_without_missing(cli, two_track):
     path, _ = two_track
-    code, out, err = run(capsys, "iri", str(path))
+    code, out, err = cli("iri", str(path))
     assert code == 2 and "--missing" in err
 
 
 # -- smoothness -----------------------------------------------------------------------------------
-def test_smoothness_of_the_bundled_survey_matches_the_library(capsys, two_track):
+def test_smoothness_of_the_bundled_survey_matches_the_library(cli, two_track):
     _, tracks = two_track
-    code, out, err = run(capsys, "smoothness", "--json")
+    code, out, err = cli("smoothness", "--json")
     assert code == 0, err
     (entry,) = json.loads(out)["files"]
     left = entry["tracks"][0]
@@ -158,27 +151,27 @@ def test_smoothness_of_the_bundled_survey_matches_the_library(capsys, two_track)
     assert [s["iri_m_per_km"] for s in left["segments"]] == pytest.approx(segments.tolist())
 
 
-def test_smoothness_threshold_and_units(capsys):
-    code, out, err = run(capsys, "smoothness", "--threshold", "1000 in/mi", "--units", "us",
+def test_smoothness_threshold_and_units(cli):
+    code, out, err = cli("smoothness", "--threshold", "1000 in/mi", "--units", "us",
                          "--json")
     assert code == 0, err
     (entry,) = json.loads(out)["files"]
     assert all(t["localized_roughness"] == [] for t in entry["tracks"])
     assert "pi_in_per_mi" in entry["tracks"][0] and "segment_length_ft" in entry["settings"]
-    code, out, err = run(capsys, "smoothness", "--threshold", "160")
+    code, out, err = cli("smoothness", "--threshold", "160")
     assert code == 2 and "threshold" in err and "unit" in err
 
 
-def test_smoothness_text_shows_every_statistic(capsys):
-    code, out, err = run(capsys, "smoothness")
+def test_smoothness_text_shows_every_statistic(cli):
+    code, out, err = cli("smoothness")
     assert code == 0, err
     for word in ("IRI", "RN", "PI", "Must-grind", "Localized roughness", "MRI", "HRI"):
         assert word in out
 
 
-def test_analyze_of_a_two_track_file_analyses_each_track_and_the_pair(capsys, two_track):
+def test_analyze_of_a_two_track_file_analyses_each_track_and_the_pair(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "analyze", str(path), *read_options(), "--json")
+    code, out, err = cli("analyze", str(path), *read_options(), "--json")
     assert code == 0, err
     document = json.loads(out)
     assert [t["track"] for t in document["tracks"]] == ["LEFT", "RIGHT"]
@@ -187,14 +180,14 @@ def test_analyze_of_a_two_track_file_analyses_each_track_and_the_pair(capsys, tw
     right = rp.detrend(tracks["RIGHT"], "linear")
     assert document["pair"]["mri_m_per_km"] == pytest.approx(rp.mri(left, right), rel=1e-12)
     assert document["pair"]["hri_m_per_km"] == pytest.approx(rp.hri(left, right), rel=1e-12)
-    code, out, err = run(capsys, "analyze", str(path), *read_options())
+    code, out, err = cli("analyze", str(path), *read_options())
     assert "(LEFT)" in out and "(RIGHT)" in out and "MRI" in out and "HRI" in out
 
 
-def test_files_of_one_and_of_two_tracks_are_not_mixed(tmp_path, capsys, two_track):
+def test_files_of_one_and_of_two_tracks_are_not_mixed(tmp_path, cli, two_track):
     path, tracks = two_track
     one = rp.write(tracks["LEFT"], tmp_path / "one.csv")
-    code, out, err = run(capsys, "analyze", str(path), str(one), *read_options())
+    code, out, err = cli("analyze", str(path), str(one), *read_options())
     assert code == 2 and "--channel" in err
 
 
@@ -209,38 +202,38 @@ def test_files_of_one_and_of_two_tracks_are_not_mixed(tmp_path, capsys, two_trac
         (["smoothness", "--left", "LEFT"], "--left"),
     ],
 )
-def test_bad_smoothness_input_is_one_line_naming_the_option(capsys, argv, option):
-    code, out, err = run(capsys, *argv)
+def test_bad_smoothness_input_is_one_line_naming_the_option(cli, argv, option):
+    code, out, err = cli(*argv)
     assert code == 2 and out == ""
     assert err.count("\n") == 1 and option in err
 
 
-def test_runs_that_do_not_overlap_are_bad_input(tmp_path, capsys):
+def test_runs_that_do_not_overlap_are_bad_input(tmp_path, cli):
     road = rp.synthesize("B", length=400, dx=0.1, seed=3)
     paths = []
     for i, start in enumerate((0, 50, 100, 150, 250)):
         part = road.segment(start, start + 120).derive(step="cut", start=1000.0 * i)
         paths.append(str(rp.write(part, tmp_path / f"run{i}.csv")))
-    code, out, err = run(capsys, "certify", *paths)
+    code, out, err = cli("certify", *paths)
     assert code == 2 and out == "" and err.count("\n") == 1
 
 
-def test_a_segment_longer_than_the_road_is_the_whole_road(capsys, two_track):
+def test_a_segment_longer_than_the_road_is_the_whole_road(cli, two_track):
     _, tracks = two_track
-    code, out, err = run(capsys, "smoothness", "--segment", "5000", "--json")
+    code, out, err = cli("smoothness", "--segment", "5000", "--json")
     assert code == 0, err
     (segment,) = json.loads(out)["files"][0]["tracks"][0]["segments"]
     assert segment["iri_m_per_km"] == pytest.approx(rp.iri(tracks["LEFT"]), rel=1e-9)
 
 
-def test_a_mostly_filled_profile_warns_and_says_how_much(tmp_path, capsys):
+def test_a_mostly_filled_profile_warns_and_says_how_much(tmp_path, cli):
     road = rp.synthesize("A", length=100, dx=0.25, seed=2)
     path = tmp_path / "drop.csv"
     rows = [f"{x},{'' if 40 <= i < 360 else z}\n" for i, (x, z) in
             enumerate(zip(road.distance, road.elevation, strict=True))]
     path.write_text("distance_m,elevation_m\n" + "".join(rows))
     argv = ["iri", str(path), "--gaps", "interpolate", "--max-gap", "inf", "--json"]
-    code, out, err = run(capsys, *argv)
+    code, out, err = cli(*argv)
     assert code == 0, err
     document = json.loads(out)
     assert document["files"][0]["tracks"][0]["filled_fraction"] == pytest.approx(0.8, abs=0.01)
@@ -248,9 +241,9 @@ def test_a_mostly_filled_profile_warns_and_says_how_much(tmp_path, capsys):
     assert "filled dropouts" in err
 
 
-def test_the_pair_says_how_much_of_it_is_filled(capsys, two_track):
+def test_the_pair_says_how_much_of_it_is_filled(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--segment", "200", "--json")
+    code, out, err = cli("iri", str(path), *read_options(), "--segment", "200", "--json")
     pair = json.loads(out)["files"][0]["pair"]
     grid = np.arange(0.0, tracks["LEFT"].end, 1e-4)  # filled in either path, on a fine grid
     covered = np.zeros(grid.size, dtype=bool)
@@ -264,40 +257,40 @@ def test_the_pair_says_how_much_of_it_is_filled(capsys, two_track):
     )
 
 
-def test_a_channel_by_index_and_the_same_path_twice(capsys, two_track):
+def test_a_channel_by_index_and_the_same_path_twice(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--channel", "1")
+    code, out, err = cli("iri", str(path), *read_options(), "--channel", "1")
     assert code == 0, err
     assert f"{rp.iri(tracks['RIGHT']):.3f}" in out
-    code, out, err = run(capsys, "iri", str(path), *read_options(), "--left", "LEFT",
+    code, out, err = cli("iri", str(path), *read_options(), "--left", "LEFT",
                          "--right", "LEFT")
     assert code == 2 and "--right" in err
 
 
-def test_cli_hints_read_as_options(capsys, two_track):
+def test_cli_hints_read_as_options(cli, two_track):
     path, _ = two_track
-    code, out, err = run(capsys, "iri", str(path))
+    code, out, err = cli("iri", str(path))
     assert code == 2
     assert "use --missing" in err and "--gaps interpolate" in err
     assert "=" not in err.split(":", 2)[-1].replace("==", "")
 
 
-def test_certify_resamples_a_finer_reference_and_shows_the_runs_iri(tmp_path, capsys):
+def test_certify_resamples_a_finer_reference_and_shows_the_runs_iri(tmp_path, cli):
     paths, reference = noisy_runs(tmp_path, 0.3e-3)
     fine = rp.read(reference).resample(0.05)
     fine_path = str(rp.write(fine, tmp_path / "fine_reference.csv"))
-    code, out, err = run(capsys, "certify", *paths, "--reference", fine_path, "--json")
+    code, out, err = cli("certify", *paths, "--reference", fine_path, "--json")
     assert code == 0, err
     document = json.loads(out)
     assert any("resampled" in note for note in document["notes"])
     assert document["accuracy"] is not None
-    code, out, err = run(capsys, "certify", *paths, "--reference", fine_path)
+    code, out, err = cli("certify", *paths, "--reference", fine_path)
     assert "IRI of each run" in out and "run1" in out
 
 
-def test_classify_fits_each_track_of_a_two_track_file(capsys, two_track):
+def test_classify_fits_each_track_of_a_two_track_file(cli, two_track):
     path, tracks = two_track
-    code, out, err = run(capsys, "classify", str(path), *read_options(), "--json")
+    code, out, err = cli("classify", str(path), *read_options(), "--json")
     assert code == 0, err
     rows = json.loads(out)["files"]
     assert [row["channel"] for row in rows] == ["LEFT", "RIGHT"]

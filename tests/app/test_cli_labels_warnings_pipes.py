@@ -10,13 +10,7 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.app.cli import build_parser, main, option_wording
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
+from roadprofile.app.cli import build_parser, option_wording
 
 
 def command(*argv, stdin=None, **kwargs):
@@ -40,25 +34,25 @@ def labels_of(document):
 
 
 # -- nothing collapses, nothing is re-sorted ----------------------------------------------------
-def test_passes_with_the_same_file_name_keep_distinct_labels(tmp_path, capsys):
+def test_passes_with_the_same_file_name_keep_distinct_labels(tmp_path, cli):
     for run_dir, shift in (("run1", 0.0), ("run2", 0.5)):
         (tmp_path / run_dir).mkdir()
         write_pass(tmp_path / run_dir / "left.csv", shift=shift)
     paths = [str(tmp_path / "run1" / "left.csv"), str(tmp_path / "run2" / "left.csv")]
-    code, out, err = run(capsys, "analyze", *paths, "--json")
+    code, out, err = cli("analyze", *paths, "--json")
     assert code == 0, err
     document = json.loads(out)
     assert labels_of(document) == ["run1/left", "run2/left", "average"]
     pair = document["repeatability"]["pairs"][0]
     assert (pair["label_i"], pair["label_j"]) == ("run1/left", "run2/left")
-    code, out, err = run(capsys, "analyze", *paths)
+    code, out, err = cli("analyze", *paths)
     assert "run1/left" in out and "run2/left" in out
 
 
-def test_a_pass_called_average_does_not_replace_the_average(tmp_path, capsys):
+def test_a_pass_called_average_does_not_replace_the_average(tmp_path, cli):
     a = write_pass(tmp_path / "average.csv", shift=0.0)
     b = write_pass(tmp_path / "b.csv", shift=0.5)
-    code, out, err = run(capsys, "analyze", str(a), str(b), "--json")
+    code, out, err = cli("analyze", str(a), str(b), "--json")
     assert code == 0, err
     document = json.loads(out)
     labels = labels_of(document)
@@ -67,17 +61,17 @@ def test_a_pass_called_average_does_not_replace_the_average(tmp_path, capsys):
     assert labels[-1] == "average" and labels[0] != "average"
 
 
-def test_files_stay_in_the_order_given(tmp_path, capsys):
+def test_files_stay_in_the_order_given(tmp_path, cli):
     paths = [write_pass(tmp_path / f"{n}.csv", shift=s) for n, s in (("b", 0.0), ("a", 0.3))]
-    code, out, err = run(capsys, "analyze", *map(str, paths), "--json")
+    code, out, err = cli("analyze", *map(str, paths), "--json")
     assert code == 0, err
     assert labels_of(json.loads(out)) == ["b", "a", "average"]
 
 
-def test_a_directory_is_read_in_natural_order(tmp_path, capsys):
+def test_a_directory_is_read_in_natural_order(tmp_path, cli):
     for k in (10, 2, 1):
         write_pass(tmp_path / f"pass_{k}.csv", shift=0.1 * k)
-    code, out, err = run(capsys, "analyze", str(tmp_path), "--json")
+    code, out, err = cli("analyze", str(tmp_path), "--json")
     assert code == 0, err
     assert labels_of(json.loads(out)) == ["pass_1", "pass_2", "pass_10", "average"]
 
@@ -92,56 +86,56 @@ def millimetre_file_without_units(tmp_path):
     return path, rp.iri(road)
 
 
-def test_an_assumed_unit_is_a_note_on_stderr_and_in_json(tmp_path, capsys):
+def test_an_assumed_unit_is_a_note_on_stderr_and_in_json(tmp_path, cli):
     path = tmp_path / "plain.csv"
     road = rp.synthesize("B", length=100, dx=0.25, seed=2)
     pairs = zip(road.distance, road.elevation, strict=True)
     path.write_text("".join(f"{x},{z}\n" for x, z in pairs))
-    code, out, err = run(capsys, "iri", str(path), "--json")
+    code, out, err = cli("iri", str(path), "--json")
     assert code == 0
     assert "metres assumed" in err and "plain" in err
     assert any("metres assumed" in note for note in json.loads(out)["notes"])
-    code, out, err = run(capsys, "analyze", str(path), "--json")
+    code, out, err = cli("analyze", str(path), "--json")
     assert code == 0
     assert "metres assumed" in err
     document = json.loads(out)
     assert document["inputs"][0]["units_assumed"] == ["distance", "elevation"]
-    code, out, err = run(capsys, "iri", str(path), "--units", "m")  # the elevation unit
+    code, out, err = cli("iri", str(path), "--units", "m")  # the elevation unit
     assert "distance unit not given" in err and "elevation" not in err
 
 
-def test_millimetres_read_as_metres_warn_and_name_the_unit(tmp_path, capsys):
+def test_millimetres_read_as_metres_warn_and_name_the_unit(tmp_path, cli):
     path, true_iri = millimetre_file_without_units(tmp_path)
-    code, out, err = run(capsys, "iri", str(path), "--json")
+    code, out, err = cli("iri", str(path), "--json")
     assert code == 0
     document = json.loads(out)
     iri = document["files"][0]["tracks"][0]["iri_m_per_km"]
     assert iri == pytest.approx(1000 * true_iri, rel=1e-6)  # what the file says, in metres
     assert document["warnings"], "an IRI no road has must warn"
     assert "mm" in document["warnings"][0] and "--units mm" in err
-    code, out, err = run(capsys, "iri", str(path), "--units", "mm", "--json")
+    code, out, err = cli("iri", str(path), "--units", "mm", "--json")
     assert json.loads(out)["warnings"] == []
     track = json.loads(out)["files"][0]["tracks"][0]
     assert track["iri_m_per_km"] == pytest.approx(true_iri, rel=1e-6)
 
 
-def test_analyze_warns_of_elevation_steps_no_road_has(tmp_path, capsys):
+def test_analyze_warns_of_elevation_steps_no_road_has(tmp_path, cli):
     path, _ = millimetre_file_without_units(tmp_path)
-    code, out, err = run(capsys, "analyze", str(path))
+    code, out, err = cli("analyze", str(path))
     assert code == 0
     assert "Warnings:" in out and "no road surface" in out
     assert "warning:" in err
 
 
-def test_passes_below_the_repeatability_threshold_say_so_everywhere(tmp_path, capsys):
+def test_passes_below_the_repeatability_threshold_say_so_everywhere(tmp_path, cli):
     a = write_pass(tmp_path / "a.csv", seed=1)
     b = write_pass(tmp_path / "b.csv", seed=2)  # another road altogether
-    code, out, err = run(capsys, "analyze", str(a), str(b), "--json")
+    code, out, err = cli("analyze", str(a), str(b), "--json")
     assert code == 0, err
     document = json.loads(out)
     assert document["repeatability"]["repeatable"] is False
     assert any("AASHTO R 56" in text for text in document["warnings"])
-    code, out, err = run(capsys, "analyze", str(a), str(b))
+    code, out, err = cli("analyze", str(a), str(b))
     assert "NOT repeatable" in out and "AASHTO R 56" in err
 
 
@@ -169,21 +163,21 @@ def test_passes_below_the_repeatability_threshold_say_so_everywhere(tmp_path, ca
         (["report", "-o", "-", "--json"], "--json"),
     ],
 )
-def test_an_option_without_effect_is_an_error(capsys, argv, option):
-    code, out, err = run(capsys, *argv)
+def test_an_option_without_effect_is_an_error(cli, argv, option):
+    code, out, err = cli(*argv)
     assert code == 2
     assert out == ""
     assert err.count("\n") == 1 and option in err
 
 
-def test_max_shift_with_one_pass_is_an_error(tmp_path, capsys):
+def test_max_shift_with_one_pass_is_an_error(tmp_path, cli):
     path = write_pass(tmp_path / "one.csv")
-    code, _, err = run(capsys, "analyze", str(path), "--max-shift", "1")
+    code, _, err = cli("analyze", str(path), "--max-shift", "1")
     assert code == 2 and "--max-shift" in err
 
 
-def test_options_that_do_act_are_used(tmp_path, capsys):
-    code, out, err = run(capsys, "analyze", "--detrend", "poly", "--order", "5", "--json")
+def test_options_that_do_act_are_used(tmp_path, cli):
+    code, out, err = cli("analyze", "--detrend", "poly", "--order", "5", "--json")
     assert code == 0, err
     document = json.loads(out)
     assert document["settings"]["detrend_options"] == {"order": 5}
@@ -269,14 +263,14 @@ def test_synth_to_stdout_with_an_erd_format(tmp_path):
     np.testing.assert_allclose(rp.read(path).elevation, expected.elevation, atol=1e-9)
 
 
-def test_a_drawn_seed_is_printed_and_fits_in_53_bits(tmp_path, capsys):
+def test_a_drawn_seed_is_printed_and_fits_in_53_bits(tmp_path, cli):
     out_file = tmp_path / "road.csv"
-    code, out, err = run(capsys, "synth", "--class", "B", "--length", "50", "--dx", "0.5",
+    code, out, err = cli("synth", "--class", "B", "--length", "50", "--dx", "0.5",
                          "-o", str(out_file), "--json")
     assert code == 0, err
     seed = json.loads(out)["synthesis"]["seed"]
     assert isinstance(seed, int) and 0 <= seed < 2**53
-    code, out, err = run(capsys, "synth", "--class", "B", "--length", "50", "--dx", "0.5",
+    code, out, err = cli("synth", "--class", "B", "--length", "50", "--dx", "0.5",
                          "-o", str(out_file))
     drawn = rp.read(out_file).history[0]  # "synthesized from ... seed N"
     assert f"seed {drawn.rsplit('seed ', 1)[1]}" in out
@@ -305,17 +299,17 @@ def test_passes_differing_in_spacing_keep_their_spacings_in_the_message():
     assert "a.csv: dx=0.25 m" in worded and "use --dx to fix" in worded
 
 
-def test_error_texts_use_option_names_and_no_errno(tmp_path, capsys):
+def test_error_texts_use_option_names_and_no_errno(tmp_path, cli):
     irregular = tmp_path / "irregular.csv"
     irregular.write_text("x,z\n0,0\n0.1,0\n0.5,0\n0.6,0\n")
     missing = tmp_path / "missing.csv"
     for argv in (["analyze", str(irregular)], ["iri", str(missing)], ["classify", "-", "-"]):
-        code, _, err = run(capsys, *argv)
+        code, _, err = cli(*argv)
         assert code == 2
         assert "[Errno" not in err and " dx=" not in err and "format=" not in err, err
     (tmp_path / "locked").mkdir()
     report = tmp_path / "locked" / "sub" / "r.html"
-    code, _, err = run(capsys, "report", "-o", str(report), "--speeds", "60")
+    code, _, err = cli("report", "-o", str(report), "--speeds", "60")
     assert code == 2 and "[Errno" not in err and "r.html" in err
 
 
@@ -353,29 +347,30 @@ def test_report_to_stdout_is_the_html(tmp_path):
     assert not (Path.cwd() / "-").exists()
 
 
-def test_ride_over_passes_that_are_not_repeatable_warns(tmp_path, capsys):
+def test_ride_over_passes_that_are_not_repeatable_warns(tmp_path, cli):
     write_pass(tmp_path / "a.csv", seed=1)
     write_pass(tmp_path / "b.csv", seed=2)
-    code, out, err = run(capsys, "ride", str(tmp_path), "--speeds", "60", "--json")
+    code, out, err = cli("ride", str(tmp_path), "--speeds", "60", "--json")
     assert code == 0, err
     document = json.loads(out)
     assert any("AASHTO R 56" in text for text in document["warnings"])
     assert "AASHTO R 56" in err
 
 
-def test_iri_at_another_speed_is_not_rated(tmp_path, capsys):
+def test_iri_at_another_speed_is_not_rated(tmp_path, cli):
     path = write_pass(tmp_path / "road.csv")
-    code, out, err = run(capsys, "iri", str(path), "--speed", "50", "--json")
+    code, out, err = cli("iri", str(path), "--speed", "50", "--json")
     assert code == 0, err
     document = json.loads(out)
     assert document["files"][0]["tracks"][0]["iri_condition"] is None
     assert any("not the IRI" in note for note in document["notes"])
-    code, out, err = run(capsys, "iri", str(path), "--json")
+    code, out, err = cli("iri", str(path), "--json")
     track = json.loads(out)["files"][0]["tracks"][0]
     assert track["iri_condition"]["rating"] in ("good", "fair", "poor")
 
 
-def test_an_internal_error_is_one_line_and_exit_1(monkeypatch, capsys):
+def test_an_internal_error_is_one_line_and_exit_1(monkeypatch, cli):
+    run = cli  # the fixture: below, cli is the module
     import roadprofile.app.cli as cli
 
     def broken(args):
@@ -387,7 +382,7 @@ def test_an_internal_error_is_one_line_and_exit_1(monkeypatch, capsys):
     monkeypatch.setattr(
         cli, "build_parser", lambda: _with_handler(parser(), "iri", broken)
     )
-    code, out, err = run(capsys, "iri", "x.csv")
+    code, out, err = run("iri", "x.csv")
     assert code == 1
     assert err.count("\n") == 1 and "internal error: ZeroDivisionError" in err
 

@@ -9,7 +9,7 @@ import pytest
 
 import roadprofile as rp
 from roadprofile.app import documents
-from roadprofile.app.cli import SYNTHETIC_DX_M, main
+from roadprofile.app.cli import SYNTHETIC_DX_M
 from tests.vehicle.test_ride_tracks import assert_rows_are_the_sweep  # the same speeds, (40, 100)
 from vehicle.halfcar import HalfCar
 from vehicle.sweep import METRICS, sweep
@@ -20,14 +20,8 @@ SPEEDS = (40, 100)
 RIDE = ("ride", "--class", "C", "--length", "300", "--seed", "4", "--speeds", "40,100")
 
 
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
-def ride_json(capsys, *argv):
-    code, out, err = run(capsys, *RIDE, *argv, "--json")
+def ride_json(cli, *argv):
+    code, out, err = cli(*RIDE, *argv, "--json")
     assert code == 0, err
     document = json.loads(out)
     jsonschema.validate(document, documents.schema())
@@ -45,8 +39,8 @@ def ride_json(capsys, *argv):
     ],
     ids=["defaults", "ammon"],
 )
-def test_each_wheel_path_is_the_sweep_of_that_synthesized_track(capsys, options, library):
-    document = ride_json(capsys, "--tracks", *options)
+def test_each_wheel_path_is_the_sweep_of_that_synthesized_track(cli, options, library):
+    document = ride_json(cli, "--tracks", *options)
     assert "road" not in document and "sweep" not in document
     tracks = document["tracks"]
     assert [(t["track"], t["channel"]) for t in tracks] == [("left", "LEFT"), ("right", "RIGHT")]
@@ -60,30 +54,30 @@ def test_each_wheel_path_is_the_sweep_of_that_synthesized_track(capsys, options,
     assert not np.allclose(left, right)
 
 
-def test_the_left_wheel_path_rides_the_one_track_road(capsys):
+def test_the_left_wheel_path_rides_the_one_track_road(cli):
     # synthesize_tracks' left track is rp.synthesize of the same seed: so is its ride
-    left = ride_json(capsys, "--tracks")["tracks"][0]["sweep"]
-    one = ride_json(capsys)["sweep"]
+    left = ride_json(cli, "--tracks")["tracks"][0]["sweep"]
+    one = ride_json(cli)["sweep"]
     for row, alone in zip(left, one, strict=True):
         for column in METRICS:
             assert row[column] == pytest.approx(alone[column], rel=1e-12), column
 
 
-def test_without_tracks_the_ride_of_class_is_one_track_as_before(capsys):
-    document = ride_json(capsys)
+def test_without_tracks_the_ride_of_class_is_one_track_as_before(cli):
+    document = ride_json(cli)
     assert "tracks" not in document
     one = rp.synthesize("C", length=300.0, dx=SYNTHETIC_DX_M, seed=4)
     assert document["road"]["n_samples"] == one.n
     assert_rows_are_the_sweep(document["sweep"], sweep(HalfCar(), one, SPEEDS))
 
 
-def test_the_text_shows_left_and_right_side_by_side(capsys):
-    code, out, err = run(capsys, *RIDE, "--tracks")
+def test_the_text_shows_left_and_right_side_by_side(cli):
+    code, out, err = cli(*RIDE, "--tracks")
     assert code == 0 and err == ""
     assert "half-car on each wheel path (left LEFT, right RIGHT)" in out.splitlines()[0]
     header = out.splitlines()[3].split()
     assert header[:4] == ["left", "right", "left", "right"]
-    code, out, _ = run(capsys, *RIDE)
+    code, out, _ = cli(*RIDE)
     assert "wheel path" not in out and " right " not in out
 
 
@@ -104,11 +98,11 @@ def test_the_text_shows_left_and_right_side_by_side(capsys):
         (["PATH", "--coherence", "ammon"], "--coherence"),
     ],
 )
-def test_misused_track_options_exit_2_naming_the_option(tmp_path, capsys, argv, option):
+def test_misused_track_options_exit_2_naming_the_option(tmp_path, cli, argv, option):
     path = tmp_path / "road.csv"
     rp.write(rp.synthesize("B", length=100.0, dx=0.1, seed=1), path)
     argv = [str(path) if a == "PATH" else a for a in argv]
-    code, out, err = run(capsys, "ride", *argv, "--speeds", "60")
+    code, out, err = cli("ride", *argv, "--speeds", "60")
     assert code == 2
     assert out == ""
     assert err.count("\n") == 1 and option in err, err

@@ -6,15 +6,8 @@ import numpy as np
 import pytest
 
 import roadprofile as rp
-from roadprofile.app.cli import main
 
 SYNTH = ("synth", "--class", "C", "--length", "200", "--dx", "0.1", "--seed", "11")
-
-
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 @pytest.mark.parametrize(
@@ -29,10 +22,10 @@ def run(capsys, *argv):
     ],
 )
 def test_synth_tracks_writes_both_tracks_of_synthesize_tracks(
-    tmp_path, capsys, suffix, options, library
+    tmp_path, cli, suffix, options, library
 ):
     path = tmp_path / f"road{suffix}"
-    code, out, err = run(capsys, *SYNTH, "--tracks", *options, "-o", str(path))
+    code, out, err = cli(*SYNTH, "--tracks", *options, "-o", str(path))
     assert code == 0, err
     assert "two tracks" in out
     left, right = rp.synthesize_tracks("C", length=200, dx=0.1, seed=11, **library)
@@ -50,10 +43,10 @@ def test_synth_tracks_writes_both_tracks_of_synthesize_tracks(
     assert not np.allclose(read_left.elevation, read_right.elevation)
 
 
-def test_synth_tracks_feed_the_two_track_commands(tmp_path, capsys):
+def test_synth_tracks_feed_the_two_track_commands(tmp_path, cli):
     path = tmp_path / "road.erd"
-    assert run(capsys, *SYNTH, "--tracks", "-o", str(path))[0] == 0
-    code, out, err = run(capsys, "iri", str(path), "--json")
+    assert cli(*SYNTH, "--tracks", "-o", str(path))[0] == 0
+    code, out, err = cli("iri", str(path), "--json")
     assert code == 0, err
     document = json.loads(out)
     left, right = rp.synthesize_tracks("C", length=200, dx=0.1, seed=11)
@@ -61,10 +54,10 @@ def test_synth_tracks_feed_the_two_track_commands(tmp_path, capsys):
     assert f"{rp.iri(left):.6f}"[:6] in text and f"{rp.iri(right):.6f}"[:6] in text
 
 
-def test_synth_laplace_writes_the_laplace_road(tmp_path, capsys):
+def test_synth_laplace_writes_the_laplace_road(tmp_path, cli):
     path = tmp_path / "road.csv"
-    code, out, err = run(
-        capsys, *SYNTH, "--distribution", "laplace", "--kurtosis", "2", "-o", str(path), "--json"
+    code, out, err = cli(
+        *SYNTH, "--distribution", "laplace", "--kurtosis", "2", "-o", str(path), "--json"
     )
     assert code == 0, err
     expected = rp.synthesize(
@@ -77,10 +70,10 @@ def test_synth_laplace_writes_the_laplace_road(tmp_path, capsys):
     assert document["tracks"] is None
 
 
-def test_synth_events_go_on_both_tracks(tmp_path, capsys):
+def test_synth_events_go_on_both_tracks(tmp_path, cli):
     path = tmp_path / "road.erd"
     event = "speed_hump:at=100,height=0.1,length=3.7"
-    code, out, err = run(capsys, *SYNTH, "--tracks", "--event", event, "-o", str(path))
+    code, out, err = cli(*SYNTH, "--tracks", "--event", event, "-o", str(path))
     assert code == 0, err
     bare = rp.synthesize_tracks("C", length=200, dx=0.1, seed=11)
     for read, track in zip(rp.read_channels(path).values(), bare, strict=True):
@@ -89,11 +82,11 @@ def test_synth_events_go_on_both_tracks(tmp_path, capsys):
         assert read.elevation.max() > 0.09
 
 
-def test_synth_tracks_json_validates_against_the_schema(tmp_path, capsys):
+def test_synth_tracks_json_validates_against_the_schema(tmp_path, cli):
     jsonschema = pytest.importorskip("jsonschema")
     from roadprofile.app import documents
 
-    code, out, err = run(capsys, *SYNTH, "--tracks", "-o", str(tmp_path / "r.crg"), "--json")
+    code, out, err = cli(*SYNTH, "--tracks", "-o", str(tmp_path / "r.crg"), "--json")
     assert code == 0, err
     document = json.loads(out)
     jsonschema.validate(document, documents.schema())
@@ -120,16 +113,16 @@ def test_synth_tracks_json_validates_against_the_schema(tmp_path, capsys):
         (("--tracks", "--method", "sines"), "--method"),
     ],
 )
-def test_bad_synth_options_are_exit_2_naming_the_option(tmp_path, capsys, options, named):
+def test_bad_synth_options_are_exit_2_naming_the_option(tmp_path, cli, options, named):
     path = tmp_path / "road.erd"
-    code, out, err = run(capsys, *SYNTH, *options, "-o", str(path))
+    code, out, err = cli(*SYNTH, *options, "-o", str(path))
     assert code == 2
     assert err.count("\n") == 1 and named in err
     assert not path.exists()
 
 
-def test_two_tracks_do_not_fit_in_a_csv(tmp_path, capsys):
+def test_two_tracks_do_not_fit_in_a_csv(tmp_path, cli):
     path = tmp_path / "road.csv"
-    code, out, err = run(capsys, *SYNTH, "--tracks", "-o", str(path))
+    code, out, err = cli(*SYNTH, "--tracks", "-o", str(path))
     assert code == 2 and "--format erd" in err
     assert not path.exists()

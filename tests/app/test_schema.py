@@ -9,7 +9,6 @@ jsonschema = pytest.importorskip("jsonschema", reason="jsonschema is a test depe
 
 import roadprofile as rp  # noqa: E402
 from roadprofile.app import documents  # noqa: E402
-from roadprofile.app.cli import main  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -21,9 +20,8 @@ def files(tmp_path_factory):
     return folder, path
 
 
-def output(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
+def output(cli, *argv):
+    code, out, err = cli(*argv)
     assert code == 0, err
     return json.loads(out)
 
@@ -66,8 +64,8 @@ CASES = list(commands(Path("."), Path("road.csv")))
 
 
 @pytest.mark.parametrize("case", CASES)
-def test_every_subcommand_validates_against_the_one_schema(capsys, files, case):
-    document = output(capsys, *commands(*files)[case])
+def test_every_subcommand_validates_against_the_one_schema(cli, files, case):
+    document = output(cli, *commands(*files)[case])
     jsonschema.validate(document, documents.schema())
     assert document["schema_version"] == documents.SCHEMA_VERSION
     assert document["command"] == commands(*files)[case][0]
@@ -87,8 +85,8 @@ def numeric_keys(value, path=""):
 
 
 @pytest.mark.parametrize("case", CASES)
-def test_every_number_names_its_unit_or_is_dimensionless(capsys, files, case):
-    document = output(capsys, *commands(*files)[case])
+def test_every_number_names_its_unit_or_is_dimensionless(cli, files, case):
+    document = output(cli, *commands(*files)[case])
     unnamed = {
         f"{path}.{key}"
         for path, key in numeric_keys(document)
@@ -123,9 +121,9 @@ def test_the_schema_is_shipped_with_the_package():
     assert json.loads(shipped.read_text())["$schema"].endswith("2020-12/schema")
 
 
-def test_an_analysis_with_a_stray_key_is_refused(capsys, files):
+def test_an_analysis_with_a_stray_key_is_refused(cli, files):
     schema = documents.schema()
-    single = output(capsys, "analyze", str(files[1]), "--json")
+    single = output(cli, "analyze", str(files[1]), "--json")
     jsonschema.validate(single, schema)
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate({**single, "stray_m": 1.0}, schema)

@@ -8,7 +8,6 @@ from scipy import integrate
 
 import roadprofile as rp
 from roadprofile import ProfileError
-from roadprofile.app.cli import main
 from roadprofile.events import SHAPES
 
 
@@ -201,19 +200,12 @@ def test_every_shape_is_documented_and_listed():
 
 
 # -- the command line ------------------------------------------------------------------------
-def run(capsys, *argv):
-    code = main(list(argv))
-    out, err = capsys.readouterr()
-    return code, out, err
-
-
 SYNTH = ("synth", "--class", "B", "--length", "100", "--dx", "0.05", "--seed", "3")
 
 
-def test_synth_event_adds_what_add_event_adds(tmp_path, capsys):
+def test_synth_event_adds_what_add_event_adds(tmp_path, cli):
     path = tmp_path / "road.csv"
-    code, out, err = run(
-        capsys,
+    code, out, err = cli(
         *SYNTH,
         "-o",
         str(path),
@@ -246,12 +238,11 @@ def test_synth_event_adds_what_add_event_adds(tmp_path, capsys):
     assert document["history"] == list(expected.history)
 
 
-def test_synth_json_with_events_validates_against_the_schema(tmp_path, capsys):
+def test_synth_json_with_events_validates_against_the_schema(tmp_path, cli):
     jsonschema = pytest.importorskip("jsonschema")
     from roadprofile.app import documents
 
-    code, out, err = run(
-        capsys,
+    code, out, err = cli(
         *SYNTH,
         "-o",
         str(tmp_path / "r.erd"),
@@ -267,13 +258,12 @@ def test_synth_json_with_events_validates_against_the_schema(tmp_path, capsys):
     broken = {**document, "events": [{**document["events"][0], "height": 0.1}]}
     with pytest.raises(jsonschema.ValidationError):
         jsonschema.validate(broken, documents.schema())
-    code, out, err = run(capsys, *SYNTH, "-o", str(tmp_path / "r.erd"), "--json")
+    code, out, err = cli(*SYNTH, "-o", str(tmp_path / "r.erd"), "--json")
     assert json.loads(out)["events"] == []
 
 
-def test_synth_text_summary_lists_the_events(tmp_path, capsys):
-    code, out, err = run(
-        capsys,
+def test_synth_text_summary_lists_the_events(tmp_path, cli):
+    code, out, err = cli(
         *SYNTH,
         "-o",
         str(tmp_path / "r.csv"),
@@ -298,9 +288,9 @@ def test_synth_text_summary_lists_the_events(tmp_path, capsys):
         ("pothole:at=50,height=0.05,length=0.5", "height: a pothole goes down"),
     ],
 )
-def test_a_bad_event_spec_is_exit_2_naming_event_and_the_bad_part(tmp_path, capsys, spec, bad):
+def test_a_bad_event_spec_is_exit_2_naming_event_and_the_bad_part(tmp_path, cli, spec, bad):
     path = tmp_path / "road.csv"
-    code, out, err = run(capsys, *SYNTH, "-o", str(path), "--event", spec)
+    code, out, err = cli(*SYNTH, "-o", str(path), "--event", spec)
     assert code == 2
     assert len(err.strip().splitlines()) == 1
     assert f"--event {spec!r}" in err and bad in err

@@ -10,7 +10,6 @@ import pytest
 
 import roadprofile as rp
 from roadprofile import ProfileError
-from roadprofile.app.cli import main
 from vehicle.halfcar import HalfCar
 from vehicle.iso2631 import comfort_label
 from vehicle.sweep import METRICS, TRACKS, Thresholds, sweep
@@ -36,12 +35,6 @@ def pair():
 @pytest.fixture(scope="module")
 def table(car, pair):
     return sweep(car, pair, SPEEDS)
-
-
-def run(capsys, *argv):
-    code = main([str(a) for a in argv])
-    out, err = capsys.readouterr()
-    return code, out, err
 
 
 def test_each_track_is_exactly_a_sweep_of_that_track_alone(car, pair, table):
@@ -150,8 +143,8 @@ def survey_roads():
     return {name: rp.detrend(p, "linear") for name, p in rp.datasets.two_track().items()}
 
 
-def ride_json(capsys, *argv):
-    code, out, err = run(capsys, "ride", *argv, "--speeds", ",".join(map(str, SPEEDS)), "--json")
+def ride_json(cli, *argv):
+    code, out, err = cli("ride", *argv, "--speeds", ",".join(map(str, SPEEDS)), "--json")
     assert code == 0, err
     document = json.loads(out)
     from roadprofile.app import documents
@@ -168,8 +161,8 @@ def assert_rows_are_the_sweep(rows, table):
         assert (row["comfort"], row["verdict"]) == (want["comfort"], want["verdict"])
 
 
-def test_ride_of_a_two_track_file_drives_each_track_and_validates(capsys, car, survey_roads):
-    document = ride_json(capsys, rp.datasets.two_track_path(), *SURVEY_OPTIONS)
+def test_ride_of_a_two_track_file_drives_each_track_and_validates(cli, car, survey_roads):
+    document = ride_json(cli, rp.datasets.two_track_path(), *SURVEY_OPTIONS)
     assert "road" not in document and "sweep" not in document
     tracks = document["tracks"]
     assert [(t["track"], t["channel"]) for t in tracks] == [("left", "LEFT"), ("right", "RIGHT")]
@@ -181,17 +174,17 @@ def test_ride_of_a_two_track_file_drives_each_track_and_validates(capsys, car, s
     assert document["thresholds"]["metric"] == "aw_mps2"
 
 
-def test_left_and_right_options_choose_the_wheel_paths(capsys, car, survey_roads):
+def test_left_and_right_options_choose_the_wheel_paths(cli, car, survey_roads):
     document = ride_json(
-        capsys, rp.datasets.two_track_path(), *SURVEY_OPTIONS, "--left", "RIGHT", "--right", "LEFT"
+        cli, rp.datasets.two_track_path(), *SURVEY_OPTIONS, "--left", "RIGHT", "--right", "LEFT"
     )
     tracks = document["tracks"]
     assert [(t["track"], t["channel"]) for t in tracks] == [("left", "RIGHT"), ("right", "LEFT")]
     assert_rows_are_the_sweep(tracks[0]["sweep"], sweep(car, survey_roads["RIGHT"], SPEEDS))
 
 
-def test_one_channel_picked_is_one_track_as_before(capsys, car, survey_roads):
-    document = ride_json(capsys, rp.datasets.two_track_path(), *SURVEY_OPTIONS, "--channel", "1")
+def test_one_channel_picked_is_one_track_as_before(cli, car, survey_roads):
+    document = ride_json(cli, rp.datasets.two_track_path(), *SURVEY_OPTIONS, "--channel", "1")
     assert "tracks" not in document
     assert_rows_are_the_sweep(document["sweep"], sweep(car, survey_roads["RIGHT"], SPEEDS))
 
@@ -200,9 +193,8 @@ def numbers(cell: str) -> list[float]:
     return [float(part) for part in cell.split("/")]
 
 
-def test_the_two_track_table_shows_left_and_right_side_by_side(capsys, car, survey_roads):
-    code, out, err = run(
-        capsys,
+def test_the_two_track_table_shows_left_and_right_side_by_side(cli, car, survey_roads):
+    code, out, err = cli(
         "ride",
         rp.datasets.two_track_path(),
         *SURVEY_OPTIONS,
@@ -264,14 +256,14 @@ def three_channels(tmp_path_factory):
     return folder
 
 
-def test_a_file_of_other_channels_needs_left_and_right(capsys, car, three_channels):
+def test_a_file_of_other_channels_needs_left_and_right(cli, car, three_channels):
     three, two = three_channels / "three.csv", three_channels / "two.csv"
     for path in (three, two):
-        code, out, err = run(capsys, "ride", path, "--speeds", "60")
+        code, out, err = cli("ride", path, "--speeds", "60")
         assert code == 2 and out == ""
         assert "--left" in err and "--right" in err and "--channel" in err
         assert len(err.strip().splitlines()) == 1
-    document = ride_json(capsys, three, "--left", "L_m", "--right", "C_m")
+    document = ride_json(cli, three, "--left", "L_m", "--right", "C_m")
     assert [t["channel"] for t in document["tracks"]] == ["L_m", "C_m"]
     centre = rp.detrend(rp.read(three, channel="C_m"), "linear")
     assert_rows_are_the_sweep(document["tracks"][1]["sweep"], sweep(car, centre, SPEEDS))
@@ -286,16 +278,16 @@ def test_a_file_of_other_channels_needs_left_and_right(capsys, car, three_channe
         (["--channel", "L_m", "--left", "L_m", "--right", "R_m"], "--left/--right"),
     ],
 )
-def test_bad_wheel_path_options_exit_2_naming_them(capsys, three_channels, argv, option):
-    code, _, err = run(capsys, "ride", three_channels / "three.csv", *argv, "--speeds", "60")
+def test_bad_wheel_path_options_exit_2_naming_them(cli, three_channels, argv, option):
+    code, _, err = cli("ride", three_channels / "three.csv", *argv, "--speeds", "60")
     assert code == 2 and option in err and len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.parametrize(
     "argv", [["--class", "A", "--left", "L", "--right", "R"], ["--left", "L", "--right", "R"]]
 )
-def test_wheel_paths_of_a_one_track_road_exit_2(capsys, argv):
-    code, _, err = run(capsys, "ride", *argv, "--speeds", "60")
+def test_wheel_paths_of_a_one_track_road_exit_2(cli, argv):
+    code, _, err = cli("ride", *argv, "--speeds", "60")
     assert code == 2 and "--left/--right" in err
 
 
