@@ -1,24 +1,55 @@
 """Fixtures shared by the test modules."""
 
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import pytest
 
 #: The shared real data beside the repository (``../shared/data``), as CI lays it out.
 SHARED_DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
+#: The real measured profile: michalsorel/iri's profile_1, every 0.25 m, absolute elevations.
+MEASURED_PROFILE = SHARED_DATA / "measured_profile_sorel" / "profile_1.txt"
 
 
 @pytest.fixture(scope="session")
 def measured_profile():
-    """The real measured profile (michalsorel/iri's profile_1: 0.25 m, absolute elevations)."""
+    """The real measured profile at its file's one spacing, 0.25 m, from 478 m.
+
+    The one way every test reads it; a test that needs another spacing resamples this.
+    """
     import roadprofile as rp
 
-    path = SHARED_DATA / "measured_profile_sorel" / "profile_1.txt"
+    path = MEASURED_PROFILE
     if not path.exists():
         pytest.skip(f"measured profile absent: {path} (the repo's sibling ../shared)")
     x, z = np.loadtxt(path).T
     return rp.Profile(z, float(np.median(np.diff(x))), start=float(x[0]), name="sorel_1")
+
+
+class Result(NamedTuple):
+    """One run of the command line: its exit status and what it wrote."""
+
+    code: int
+    out: str
+    err: str
+
+
+@pytest.fixture
+def cli(capsys):
+    """``roadprofile`` run in this process: ``cli("iri", path, "--json")`` is a `Result`.
+
+    Arguments may be paths or numbers (each is passed as ``str``); ``out`` and ``err`` are
+    what was written since capsys was last read.
+    """
+    from roadprofile.app.cli import main
+
+    def run(*argv) -> Result:
+        code = main([str(a) for a in argv])
+        out, err = capsys.readouterr()
+        return Result(code, out, err)
+
+    return run
 
 
 @pytest.fixture

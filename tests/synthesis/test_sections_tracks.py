@@ -11,7 +11,7 @@ from scipy import signal
 import roadprofile as rp
 from roadprofile import ProfileError, coherence, iso8608
 from roadprofile.synthesis import harmonics
-from test_tracks import expected_msc
+from tests.synthesis.test_tracks import expected_msc
 
 
 def quiet(function, *args, **kwargs):

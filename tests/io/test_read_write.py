@@ -18,8 +18,9 @@ from hypothesis.extra.numpy import arrays
 import roadprofile as rp
 from roadprofile.io import FORMATS
 from roadprofile.io.formats import Format, RawProfile
+from tests.conftest import SHARED_DATA
 
-DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "measured_profile_sorel"
+DATA = SHARED_DATA / "measured_profile_sorel"
 PROFILE_1 = DATA / "profile_1.txt"
 PROFILE_2 = DATA / "profile_2.txt"
 needs_real_data = pytest.mark.skipif(
