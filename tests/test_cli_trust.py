@@ -376,12 +376,11 @@ def test_iri_at_another_speed_is_not_rated(tmp_path, capsys):
 
 
 def test_an_internal_error_is_one_line_and_exit_1(monkeypatch, capsys):
-    import roadprofile.app.cli as cli
+    import roadprofile.app.cli.run as cli
 
     def broken(args):
         raise ZeroDivisionError("division by zero")
 
-    monkeypatch.setattr(cli, "cmd_iri", broken)
     monkeypatch.delenv("ROADPROFILE_TRACEBACK", raising=False)
     parser = cli.build_parser
     monkeypatch.setattr(

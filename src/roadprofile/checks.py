@@ -1,7 +1,8 @@
 """Argument checks shared by roadprofile and vehicle: one message style for bad numbers.
 
 Each check returns the value as a plain float (or pair) or raises `ProfileError` naming
-the parameter and what was expected.
+the parameter and what was expected; the error's ``parameter`` is the name checked, so that
+an application can name its own option for it.
 """
 
 from __future__ import annotations
@@ -31,7 +32,9 @@ def positive(value: Any, name: str, quantity: str = "number") -> float:
     except (TypeError, ValueError):
         number = math.nan
     if not math.isfinite(number) or number <= 0:
-        raise ProfileError(f"{name}: expected a positive {quantity}, got {value!r}")
+        raise ProfileError(
+            f"{name}: expected a positive {quantity}, got {value!r}", parameter=name
+        )
     return number
 
 
@@ -42,7 +45,7 @@ def finite(value: Any, name: str) -> float:
     except (TypeError, ValueError):
         number = math.nan
     if not math.isfinite(number):
-        raise ProfileError(f"{name}: expected a finite number, got {value!r}")
+        raise ProfileError(f"{name}: expected a finite number, got {value!r}", parameter=name)
     return number
 
 
@@ -54,7 +57,8 @@ def band(value: Any, name: str = "band") -> tuple[float, float]:
         lo = hi = math.nan
     if not (math.isfinite(lo) and math.isfinite(hi) and 0 < lo < hi):
         raise ProfileError(
-            f"{name}: expected (lower, upper) with 0 < lower < upper in cycles/m, got {value!r}"
+            f"{name}: expected (lower, upper) with 0 < lower < upper in cycles/m, got {value!r}",
+            parameter=name,
         )
     return lo, hi
 
@@ -76,6 +80,7 @@ def checked_profile(value: Any) -> Profile:
     if not isinstance(value, Profile):
         raise ProfileError(
             f"profile: expected a roadprofile.Profile, got {type(value).__name__} "
-            "(wrap elevations as Profile(elevation, dx))"
+            "(wrap elevations as Profile(elevation, dx))",
+            parameter="profile",
         )
     return value

@@ -17,7 +17,23 @@ __all__ = ["Profile", "ProfileError"]
 
 
 class ProfileError(ValueError):
-    """Bad input: the message names the file, line or parameter and what was expected."""
+    """Bad input: the message names the file, line or parameter and what was expected.
+
+    Parameters
+    ----------
+    *args
+        The message (as for `ValueError`).
+    parameter : str, optional
+        The name of the parameter that was bad (``"segment_length"``), when one was: the
+        message then starts with ``"parameter: "``. An application names its own option for
+        it (the command line: ``--segment``). None when the error is of a file or a line.
+    """
+
+    def __init__(self, *args: object, parameter: str | None = None) -> None:
+        super().__init__(*args)
+        # an instance attribute: BaseException pickles __dict__ with the args, so the
+        # parameter survives a process pool (a survey's workers send errors back)
+        self.parameter = parameter
 
 
 class _Kept:

@@ -16,6 +16,7 @@ from typing import Any
 
 from roadprofile.app.analysis import AVERAGE, REPEATABILITY_THRESHOLD, Analysis, printable
 from roadprofile.app.conditions import IRI_BANDS_SOURCE, iri_condition
+from roadprofile.app.units import interval_rows, quantity
 
 __all__ = [
     "DIMENSIONLESS",
@@ -28,6 +29,7 @@ __all__ = [
     "envelope",
     "fit_object",
     "iri_document",
+    "pair_object",
     "ride_document",
     "schema",
     "survey_document",
@@ -204,82 +206,48 @@ def condition_object(iri_m_per_km: float | None) -> dict | None:
     return {"rating": iri_condition(iri_m_per_km), "source": IRI_BANDS_SOURCE}
 
 
-def segments_list(series, profile=None) -> list[dict]:
-    """IRI per interval (a Series indexed by intervals) as rows; with the `profile` they are
-    of, the fraction of each interval resting on filled dropouts too."""
+def segments_list(series, profile) -> list[dict]:
+    """IRI per interval (a Series indexed by intervals) as rows, with the fraction of each
+    interval resting on filled dropouts of the `profile` they are of."""
     if series is None:
         return []
-    if profile is not None:
-        return _segment_rows({"iri_m_per_km": series}, profile, "si")
-    return [
-        {"start_m": float(i.left), "end_m": float(i.right), "iri_m_per_km": float(v)}
-        for i, v in series.items()
-    ]
+    import pandas as pd
 
-
-def _in(system: str, name: str, value):
-    """(key, value) of an SI quantity `name` in the unit system (``"si"`` or ``"us"``)."""
-    from roadprofile.unitsystem import convert_name
-
-    if system == "si" or value is None:
-        return (convert_name(name)[0] if system == "us" else name), value
-    key, factor = convert_name(name)
-    return key, float(value) * factor
-
-
-def _segment_rows(series_by_name: Mapping[str, Any], profile, system: str) -> list[dict]:
-    """Rows of per-interval values (Series on one IntervalIndex, by SI name), with the
-    fraction of each interval resting on filled dropouts."""
     from roadprofile.gaps import filled_fraction
 
-    first = next(iter(series_by_name.values()))
-    filled = filled_fraction(profile, first.index)
-    rows = []
-    for i, interval in enumerate(first.index):
-        row = dict([_in(system, "start_m", interval.left), _in(system, "end_m", interval.right)])
-        for name, series in series_by_name.items():
-            key, value = _in(system, name, series.iloc[i])
-            row[key] = value
-        row["filled_fraction"] = float(filled[i])
-        rows.append(row)
-    return rows
+    frame = pd.DataFrame(
+        {"iri_m_per_km": series, "filled_fraction": filled_fraction(profile, series.index)},
+        index=series.index,
+    )
+    return interval_rows(frame, "si")
 
 
-def iri_track(channel: str, profile, iri, segments, system: str, rated: bool) -> dict:
-    """One track of ``iri --json``: its IRI, FHWA rating, filled share, per-interval values."""
-    from roadprofile.gaps import total_fraction
+def pair_object(left: str, right: str, mri, hri, segments, system: str = "si", **extra) -> dict:
+    """MRI and HRI of two wheel paths (ASTM E1926) as JSON, the one form of every command.
 
-    key, value = _in(system, "iri_m_per_km", iri)
-    return {
-        "channel": channel,
-        key: value,
-        "filled_fraction": total_fraction(profile),
-        "iri_condition": condition_object(iri) if rated else None,
-        "iri_segments": (
-            _segment_rows({"iri_m_per_km": segments}, profile, system)
-            if segments is not None
-            else []
-        ),
-    }
-
-
-def pair_object(names, tracks, overall, per_segment, system: str) -> dict:
-    """MRI and HRI of two wheel paths (ASTM E1926), overall and per interval, with the share
-    resting on filled dropouts (filled in either path)."""
-    from roadprofile.gaps import filled_length, merged
-
-    mri, hri = overall
-    either, first = merged(*tracks), tracks[0]
-    body = {"left": names[0], "right": names[1]}
-    body.update([_in(system, "mri_m_per_km", mri), _in(system, "hri_m_per_km", hri)])
-    body["filled_fraction"] = filled_length(either, first.start, first.end) / first.length
-    segments = []
-    if per_segment is not None:
-        mri_s, hri_s = per_segment
-        segments = _segment_rows({"mri_m_per_km": mri_s, "hri_m_per_km": hri_s}, either, system)
-    body["segments"] = segments
+    ``left``, ``right`` (channel names), MRI and HRI in `system`, then `extra` as given
+    (``ride_number``, ``filled_fraction``), then ``segments``: a row per interval of the
+    `segments` table (columns of SI names on an IntervalIndex), or [] without one.
+    """
+    body = {"left": left, "right": right}
+    body.update([quantity("mri_m_per_km", mri, system), quantity("hri_m_per_km", hri, system)])
+    body.update(extra)
+    body["segments"] = interval_rows(segments, system) if segments is not None else []
     return body
 
+
+def _iri_track(track, system: str, rated: bool) -> dict:
+    """One track of ``iri --json``: its IRI, FHWA rating, filled share, per-interval values."""
+    key, value = quantity("iri_m_per_km", track.iri_m_per_km, system)
+    return {
+        "channel": track.channel,
+        key: value,
+        "filled_fraction": track.filled_fraction,
+        "iri_condition": condition_object(track.iri_m_per_km) if rated else None,
+        "iri_segments": (
+            interval_rows(track.segments, system) if track.segments is not None else []
+        ),
+    }
 
 
 def input_object(label: str, source: str, profile) -> dict:
@@ -336,22 +304,8 @@ def _pair_json(pair) -> dict | None:
     """The MRI and HRI of two wheel paths (`roadprofile.app.analysis.pair_of`) as JSON."""
     if pair is None:
         return None
-    segments = pair["segments"]
-    return {
-        "left": pair["left"],
-        "right": pair["right"],
-        "mri_m_per_km": pair["mri"],
-        "hri_m_per_km": pair["hri"],
-        "segments": [
-            {
-                "start_m": float(interval.left),
-                "end_m": float(interval.right),
-                "mri_m_per_km": float(row["mri_m_per_km"]),
-                "hri_m_per_km": float(row["hri_m_per_km"]),
-            }
-            for interval, row in segments.iterrows()
-        ],
-    }
+    segments = pair["segments"][["mri_m_per_km", "hri_m_per_km"]]
+    return pair_object(pair["left"], pair["right"], pair["mri"], pair["hri"], segments)
 
 
 def _analysis_body(analysis: Analysis) -> dict:
@@ -416,17 +370,48 @@ def _option_keys(options: Mapping[str, Any]) -> dict:
     return {names.get(k, k): v for k, v in options.items()}
 
 
-def classify_document(rows: list[dict], *, notes=(), warnings=()) -> dict:
-    """``classify --json``: a row per file (source, label, iso8608, iri_m_per_km)."""
-    return envelope("classify", {"files": rows}, notes=notes, warnings=warnings)
+def classify_document(result) -> dict:
+    """``classify --json`` of a `roadprofile.app.roughness.Classification`: a row per track
+    (label, source, channel, iso8608, iri_m_per_km)."""
+    rows = [
+        {
+            "label": track.label,
+            "source": track.source,
+            "channel": track.channel,
+            "iso8608": fit_object(track.fit, track.expected),
+            "iri_m_per_km": track.iri_m_per_km,
+        }
+        for track in result.tracks
+    ]
+    return envelope("classify", {"files": rows}, notes=result.notes, warnings=result.warnings)
 
 
-def iri_document(
-    rows: list[dict], *, speed_kmh: float, units: str = "si", notes=(), warnings=()
-) -> dict:
-    """``iri --json``: a row per file (source, label, IRI, rating, segments)."""
-    body = {"speed_kmh": float(speed_kmh), "units": units, "files": rows}
-    return envelope("iri", body, notes=notes, warnings=warnings)
+def iri_document(result, *, units: str = "si") -> dict:
+    """``iri --json`` of a `roadprofile.app.roughness.Roughness`: a row per file (source,
+    label, each track's IRI, rating and segments, the pair's MRI and HRI)."""
+    rows = []
+    for entry in result.files:
+        pair = entry.pair
+        rows.append(
+            {
+                "label": entry.label,
+                "source": entry.source,
+                "tracks": [_iri_track(t, units, result.rated) for t in entry.tracks],
+                "pair": None
+                if pair is None
+                else pair_object(
+                    pair.left,
+                    pair.right,
+                    pair.mri_m_per_km,
+                    pair.hri_m_per_km,
+                    pair.segments,
+                    units,
+                    filled_fraction=pair.filled_fraction,
+                ),
+            }
+        )
+    body = {"speed_kmh": result.speed_kmh, "units": units, "files": rows}
+    return envelope("iri", body, notes=result.notes, warnings=result.warnings)
 
 
 def certify_document(body: Mapping[str, Any], *, notes=()) -> dict:

@@ -5,6 +5,7 @@ Each function takes the computed result and returns the text to print; nothing h
 
 from __future__ import annotations
 
+from roadprofile.app import units
 from roadprofile.app.analysis import REPEATABILITY_THRESHOLD, SURVEY_FIELDS, Analysis
 from roadprofile.app.conditions import IRI_BANDS_SOURCE, iri_condition
 
@@ -16,8 +17,11 @@ __all__ = [
     "iri_lines",
     "pair_text",
     "smoothness_text",
+    "survey_text",
     "sweep_text",
 ]
+
+STDOUT = "-"  # an output written to standard output
 
 
 def _number(value, scale: float = 1.0, digits: int = 3) -> str:
@@ -101,28 +105,27 @@ def _repeatability_table(analysis: Analysis):
     return pairs
 
 
-def fit_line(row: dict) -> str:
-    """``classify``: one line per file, with the measured IRI beside the expected ones."""
-    fit = row["iso8608"]
+def fit_line(track) -> str:
+    """``classify``: one line per track (a `roadprofile.app.roughness.TrackFit`), with the
+    measured IRI beside the expected ones."""
+    fit = track.fit
     line = (
-        f"{row['label']}: class {fit['road_class']}, Gd(n0) = {fit['gd_n0_m3']:.3g} m^3 "
-        f"(95 % CI {fit['gd_n0_ci_low_m3']:.3g} to {fit['gd_n0_ci_high_m3']:.3g}), "
-        f"w = {fit['w']:.2f}, band {fit['band_low_cycles_per_m']:.3g}-"
-        f"{fit['band_high_cycles_per_m']:.3g} cycles/m"
+        f"{track.label}: class {fit.road_class}, Gd(n0) = {fit.gd_n0:.3g} m^3 "
+        f"(95 % CI {fit.gd_n0_ci[0]:.3g} to {fit.gd_n0_ci[1]:.3g}), "
+        f"w = {fit.w:.2f}, band {fit.band[0]:.3g}-{fit.band[1]:.3g} cycles/m"
     )
-    if "iri_m_per_km" in row or "expected_iri_m_per_km" in fit:
-        line += "; " + iri_comparison(row.get("iri_m_per_km"), fit)
-    return line
+    return line + "; " + iri_comparison(track.iri_m_per_km, fit.road_class, track.expected)
 
 
-def iri_comparison(measured, fit: dict) -> str:
-    """The measured IRI and the expected IRI of the fitted spectrum and of its class."""
+def iri_comparison(measured, road_class: str, expected) -> str:
+    """The measured IRI and the expected IRI (`roadprofile.app.analysis.ExpectedIri`) of
+    the fitted spectrum and of its class."""
     text = f"IRI {_number(measured, digits=2)} m/km"
-    if fit.get("expected_iri_m_per_km") is not None:
+    if expected is not None and expected.fitted is not None:
         text += (
-            f", expected {_number(fit['expected_iri_m_per_km'], digits=2)} of the fitted "
-            f"spectrum, {_number(fit['class_expected_iri_m_per_km'], digits=2)} of class "
-            f"{fit['road_class']} (mean IRI of Gaussian roads)"
+            f", expected {_number(expected.fitted, digits=2)} of the fitted "
+            f"spectrum, {_number(expected.of_class, digits=2)} of class "
+            f"{road_class} (mean IRI of Gaussian roads)"
         )
     return text
 
@@ -135,29 +138,37 @@ def _unit_of(row: dict, stem: str) -> tuple[str, str]:
     raise KeyError(stem)
 
 
-def iri_lines(row: dict) -> list[str]:
-    """``iri``: each track's IRI with its rating and intervals, then MRI and HRI of a pair."""
+def iri_lines(entry, system: str = "si", *, rated: bool = True) -> list[str]:
+    """``iri``: each track's IRI with its rating and intervals, then MRI and HRI of a pair
+    (of a `roadprofile.app.roughness.FileRoughness`), in the unit `system`."""
+    import math
+
     lines = []
-    for track in row["tracks"]:
-        key, unit = _unit_of(track, "iri")
-        rating = track["iri_condition"]["rating"] if track["iri_condition"] else "-"
-        name = row["label"] if len(row["tracks"]) == 1 else f"{row['label']} {track['channel']}"
-        lines.append(f"{name}: IRI {track[key]:.3f} {unit} ({rating}){_filled(track)}")
-        lines += _interval_lines(track["iri_segments"], [key])
-    pair = row.get("pair")
+    for track in entry.tracks:
+        key, value = units.quantity("iri_m_per_km", track.iri_m_per_km, system)
+        iri = track.iri_m_per_km
+        rating = iri_condition(iri) if rated and math.isfinite(iri) else "-"
+        name = entry.label if len(entry.tracks) == 1 else f"{entry.label} {track.channel}"
+        filled = _filled(track.filled_fraction)
+        lines.append(f"{name}: IRI {value:.3f} {units.unit_text(key)} ({rating}){filled}")
+        if track.segments is not None:
+            lines += _interval_lines(units.interval_rows(track.segments, system), [key])
+    pair = entry.pair
     if pair:
-        mri, unit = _unit_of(pair, "mri")
-        hri, _ = _unit_of(pair, "hri")
+        mri, mri_value = units.quantity("mri_m_per_km", pair.mri_m_per_km, system)
+        hri, hri_value = units.quantity("hri_m_per_km", pair.hri_m_per_km, system)
+        unit = units.unit_text(mri)
         lines.append(
-            f"{row['label']} {pair['left']}/{pair['right']}: MRI {pair[mri]:.3f} {unit}, "
-            f"HRI {pair[hri]:.3f} {unit}{_filled(pair)}"
+            f"{entry.label} {pair.left}/{pair.right}: MRI {mri_value:.3f} {unit}, "
+            f"HRI {hri_value:.3f} {unit}{_filled(pair.filled_fraction)}"
         )
-        lines += _interval_lines(pair["segments"], [mri, hri])
+        if pair.segments is not None:
+            lines += _interval_lines(units.interval_rows(pair.segments, system), [mri, hri])
     return lines
 
 
-def _filled(row: dict) -> str:
-    share = row.get("filled_fraction") or 0.0
+def _filled(share: float | None) -> str:
+    share = share or 0.0
     return f", {100 * share:.2g} % filled" if share else ""
 
 
@@ -359,7 +370,8 @@ def smoothness_text(files: list[dict]) -> str:
             lines += [
                 "",
                 f"{track['channel']}: IRI {track[iri_key]:.3f} {unit}, RN "
-                f"{track['ride_number']:.2f}, PI {track[pi_key]:.1f} {pi_unit}{_filled(track)}",
+                f"{track['ride_number']:.2f}, PI {track[pi_key]:.1f} {pi_unit}"
+                + _filled(track.get("filled_fraction")),
                 "Per segment:",
                 _table(track["segments"]),
                 "Profilograph index per segment:",
@@ -376,7 +388,8 @@ def smoothness_text(files: list[dict]) -> str:
             lines += [
                 "",
                 f"{pair['left']}/{pair['right']}: MRI {pair[mri]:.3f} {unit}, HRI "
-                f"{pair[hri]:.3f} {unit}, RN {pair['ride_number']:.2f}{_filled(pair)}",
+                f"{pair[hri]:.3f} {unit}, RN {pair['ride_number']:.2f}"
+                + _filled(pair.get("filled_fraction")),
                 _table(pair["segments"]),
             ]
         lines.append("")
@@ -404,3 +417,28 @@ def pair_text(pair: dict) -> str:
             table.round(3).to_string(index=False),
         ]
     )
+
+
+def survey_text(document: dict) -> str:
+    """``survey``: files ok and failed, km per class, the worst segments, the failures."""
+    lines = [
+        f"{document['n_files']} files: {document['n_ok']} ok, {document['n_failed']} failed; "
+        f"{document['length_km']:.3f} km in {document['n_segments']} segments of "
+        f"{document['segment_length_m']:g} m",
+        "km per ISO 8608 class (of the first track; windows of "
+        f"{document['class_window_m']:g} m): "
+        + (", ".join(
+            f"{c['road_class'] or '-'} {c['length_km']:.3f}" for c in document["classes"]
+        ) or "none"),
+    ]
+    if document["worst"]:
+        lines.append("worst segments by IRI:")
+        lines += [
+            f"  {w['iri_m_per_km']:7.2f} m/km  {w['source']} {w['track'] or ''} "
+            f"{w['start_m']:g}-{w['end_m']:g} m"
+            for w in document["worst"]
+        ]
+    lines += [f"failed: {f['source']}: {f['error']}" for f in document["failed"]]
+    if document["output"] != STDOUT:
+        lines.append(f"Table written to {document['output']}")
+    return "\n".join(lines)

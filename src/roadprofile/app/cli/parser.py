@@ -1,0 +1,569 @@
+"""The parser of the ``roadprofile`` command: every subcommand and its options.
+
+The option groups several commands share (reading, units, channels and gaps, wheel paths,
+tracks, the ride) are defined once, by the ``_add_*`` functions; choices and defaults come
+from `roadprofile.app.cli.options`. Each subcommand's handler is the ``run`` of its module.
+"""
+
+from __future__ import annotations
+
+import argparse
+
+from roadprofile.app.cli import analyze as analyze_command
+from roadprofile.app.cli import certify as certify_command
+from roadprofile.app.cli import classify as classify_command
+from roadprofile.app.cli import iri as iri_command
+from roadprofile.app.cli import ride as ride_command
+from roadprofile.app.cli import smoothness as smoothness_command
+from roadprofile.app.cli import survey as survey_command
+from roadprofile.app.cli import synth as synth_command
+from roadprofile.app.cli.options import (
+    AGGREGATES,
+    COHERENCE,
+    COHERENCE_MODELS,
+    CRG_DATA_FORMATS,
+    DEFAULT_SPEEDS,
+    DETREND_METHODS,
+    DETREND_OPTIONS,
+    DISTRIBUTIONS,
+    FORMATS,
+    GAPS,
+    IRI_SPEED_KMH,
+    MAX_GAP,
+    SYNTHESIS_METHODS,
+    SYNTHETIC_DX_M,
+    TRACK_WIDTH_M,
+)
+
+__all__ = ["build_parser"]
+
+
+class _HelpFormatter(argparse.HelpFormatter):
+    """Every option's help ends with its default (options without one say what happens)."""
+
+    def _get_help_string(self, action: argparse.Action) -> str:
+        text = action.help or ""
+        if "default" in text or action.default in (None, argparse.SUPPRESS, False):
+            return text
+        if action.option_strings and action.nargs != 0:
+            default = action.default
+            if isinstance(default, (tuple, list)):
+                default = " ".join(f"{v:g}" if isinstance(v, float) else str(v) for v in default)
+            return f"{text} (default: {default})"
+        return text
+
+
+def _subparser(sub, name: str, **kwargs) -> argparse.ArgumentParser:
+    return sub.add_parser(name, formatter_class=_HelpFormatter, **kwargs)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    from roadprofile import __version__
+
+    parser = argparse.ArgumentParser(
+        prog="roadprofile",
+        description="Road profiles: passes, detrending, statistics, ISO 8608, IRI, ride.",
+        epilog="PATH or FILE '-' reads standard input (CSV unless --format says otherwise). "
+        "Exit status: 0 done, 2 bad input (one line on stderr), 1 an internal error.",
+        formatter_class=_HelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    analyze = _subparser(
+        sub,
+        "analyze",
+        help="read, align, average, detrend and describe the passes of a section",
+        description=(
+            "Read the passes (files, directories or '-'; none: the bundled walking-profiler "
+            "passes), align and average them, detrend, and print their statistics, ISO 8608 "
+            "class, IRI and repeatability."
+        ),
+    )
+    _add_analysis_options(analyze)
+    analyze.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    analyze.add_argument(
+        "--report",
+        metavar="FILE.html",
+        help="also write a self-contained HTML report (default: none)",
+    )
+    _add_report_options(analyze)
+    analyze.set_defaults(handler=analyze_command.run_analyze)
+
+    report = _subparser(
+        sub,
+        "report",
+        help="write the self-contained HTML report of a survey (as analyze --report)",
+        description=(
+            "Analyse the passes as `analyze` does (none: the bundled walking-profiler "
+            "passes) and write one HTML file with the figures and tables: passes and "
+            "repeatability, the detrended average and its history, statistics and "
+            "histogram, PSD and ISO 8608 class, IRI per interval, the half-car speed sweep."
+        ),
+    )
+    _add_analysis_options(report)
+    report.add_argument("-o", "--output", required=True, metavar="FILE.html", help="report file")
+    report.add_argument(
+        "--json", action="store_true", help="print the analysis as JSON (with the report path)"
+    )
+    _add_report_options(report)
+    report.set_defaults(handler=analyze_command.run_report)
+
+    synth = _subparser(
+        sub,
+        "synth",
+        help="synthesise an ISO 8608 road and write it (csv, erd or crg by suffix)",
+        description="Synthesise a road whose PSD follows an ISO 8608 class or a given Gd(n0).",
+    )
+    level = synth.add_mutually_exclusive_group(required=True)
+    level.add_argument(
+        "--class", dest="road_class", metavar="CLASS", help="ISO 8608 class A-H (geometric mean)"
+    )
+    level.add_argument("--gd-n0", type=float, help="Gd(n0) at n0 = 0.1 cycles/m [m^3]")
+    synth.add_argument("--w", type=float, default=2.0, help="waviness")
+    synth.add_argument("--length", type=float, required=True, help="road length [m]")
+    synth.add_argument("--dx", type=float, required=True, help="sample spacing [m]")
+    synth.add_argument(
+        "--seed", type=int, help="random seed (default: drawn, 53 bits, and reported)"
+    )
+    synth.add_argument(
+        "--method", choices=tuple(SYNTHESIS_METHODS), default="ifft", help="generator"
+    )
+    synth.add_argument(
+        "-o",
+        "--output",
+        required=True,
+        help="file to write (.csv; .tsv .txt .dat tab-separated; .erd; .crg), or - (stdout)",
+    )
+    synth.add_argument(
+        "--format", choices=FORMATS, help="file format (default: from the suffix; - : csv)"
+    )
+    synth.add_argument(
+        "--data-format",
+        type=str.upper,
+        choices=CRG_DATA_FORMATS,
+        help="OpenCRG data format, with .crg output: LDFI text (default) or KDBI binary "
+        "float64, the elevations bit for bit",
+    )
+    synth.add_argument(
+        "--event",
+        action="append",
+        metavar="SHAPE:at=M,height=M,length=M",
+        help="add an event (repeatable): SHAPE haversine, rectangular, triangular, pothole "
+        "(height < 0), step (length: its ramp) or speed_hump (circular arc); at its centre "
+        "[m], height (up positive) and length [m], as rp.add_event (default: none)",
+    )
+    synth.add_argument(
+        "--distribution",
+        choices=DISTRIBUTIONS,
+        default="gaussian",
+        help="elevation distribution: gaussian, or laplace (heavy tails, the Laplace "
+        "moving average of Bogsjo, Podgorski and Rychlik 2012; needs --kurtosis)",
+    )
+    synth.add_argument(
+        "--kurtosis",
+        type=float,
+        help="excess kurtosis of the elevations, > 0, with --distribution laplace "
+        "(default: none)",
+    )
+    _add_track_options(
+        synth,
+        "make two correlated wheel tracks, left and right: the channels LEFT/RIGHT of "
+        "one ERD, or two long sections of one OpenCRG at +-track-width/2 (not csv)",
+    )
+    synth.add_argument("--json", action="store_true", help="print the summary as JSON")
+    synth.set_defaults(handler=synth_command.run)
+
+    classify = _subparser(
+        sub,
+        "classify",
+        help="fit the ISO 8608 class of profile files",
+        description="Fit Gd(n) = Gd(n0) (n/n0)^-w over an ISO 8608 band; print class and CI.",
+    )
+    classify.add_argument("paths", nargs="+", metavar="FILE", help="profile files, or -")
+    classify.add_argument("--fit-w", action="store_true", help="fit the waviness w too")
+    classify.add_argument(
+        "--band",
+        type=float,
+        nargs=2,
+        default=(0.011, 2.83),
+        metavar=("LOW", "HIGH"),
+        help="spatial frequency band [cycles/m]",
+    )
+    _add_read_options(classify, systems=False)
+    classify.add_argument("--json", action="store_true", help="print JSON instead of text")
+    classify.set_defaults(handler=classify_command.run)
+
+    iri = _subparser(
+        sub,
+        "iri",
+        help="International Roughness Index (ASTM E1926) of profile files",
+        description="IRI [m/km] overall and, with --segment, per fixed interval, each with "
+        "its FHWA rating (good / fair / poor).",
+    )
+    iri.add_argument("paths", nargs="+", metavar="FILE", help="profile files, or -")
+    iri.add_argument("--segment", type=float, help="interval length [m] (default: none)")
+    iri.add_argument(
+        "--speed", type=float, default=IRI_SPEED_KMH, help="simulation speed [km/h]"
+    )
+    _add_read_options(iri)
+    _add_pair_options(iri)
+    iri.add_argument("--json", action="store_true", help="print JSON instead of text")
+    iri.set_defaults(handler=iri_command.run)
+
+    smooth = _subparser(
+        sub,
+        "smoothness",
+        help="ride statistics of a smoothness specification: IRI, MRI, HRI, RN, PI, "
+        "localized roughness",
+        description=(
+            "Per segment and per track: IRI (ASTM E1926) and Ride Number (ASTM E1489); for two "
+            "wheel paths MRI and HRI; the California profilograph index with its must-grind "
+            "bumps (ASTM E2955, CT 526); and the stretches where the continuous IRI over "
+            "--base-length exceeds --threshold (localized roughness)."
+        ),
+    )
+    smooth.add_argument(
+        "paths",
+        nargs="*",
+        metavar="FILE",
+        help="profile files, or - (default: the bundled two-track survey)",
+    )
+    smooth.add_argument(
+        "--segment", type=float, default=160.9344, metavar="M",
+        help="reporting segment [m] (0.1 mile)",
+    )
+    smooth.add_argument(
+        "--base-length", type=float, default=7.62, metavar="M",
+        help="base length of the continuous IRI [m] (25 ft)",
+    )
+    smooth.add_argument(
+        "--threshold", default="160 in/mi",
+        help="localized-roughness threshold of the continuous IRI, with its unit "
+        "(e.g. '2.5 m/km', '160 in/mi'; set your specification's)",
+    )
+    smooth.add_argument(
+        "--blanking-band", type=float, metavar="M",
+        help="profilograph blanking band [m] (default: 0.00508, 0.2 in)",
+    )
+    _add_read_options(smooth)
+    _add_pair_options(smooth)
+    smooth.add_argument("--json", action="store_true", help="print JSON instead of tables")
+    smooth.set_defaults(handler=smoothness_command.run)
+
+    certify = _subparser(
+        sub,
+        "certify",
+        help="certify a profiler from repeated runs (AASHTO R 56 style): repeatability, accuracy",
+        description=(
+            "Synchronise the repeated runs, score every pair by the IRI-filtered "
+            "cross-correlation (repeatability) and each run against --reference (accuracy), "
+            "check the spread of the runs' IRIs, and give a pass/fail per criterion. The exit "
+            "status is 0 whether the profiler passes or not (2 on bad input)."
+        ),
+    )
+    certify.add_argument("paths", nargs="+", metavar="RUN", help="the runs' files (or one -)")
+    certify.add_argument(
+        "--reference", metavar="FILE", help="reference profile, for accuracy (default: none)"
+    )
+    certify.add_argument(
+        "--repeatability-threshold", type=float, default=0.92,
+        help="least cross-correlation of repeated runs (AASHTO R 56, as ProVAL applies it)",
+    )
+    certify.add_argument(
+        "--accuracy-threshold", type=float, default=0.90,
+        help="least cross-correlation with the reference (AASHTO R 56)",
+    )
+    certify.add_argument(
+        "--iri-cv-threshold", type=float, default=0.05,
+        help="largest coefficient of variation of the runs' IRIs",
+    )
+    certify.add_argument(
+        "--no-iri-cv", action="store_true", help="leave the IRI spread criterion out"
+    )
+    certify.add_argument("--min-runs", type=int, default=5, help="fewest runs accepted")
+    certify.add_argument(
+        "--aggregate", choices=AGGREGATES, default=AGGREGATES[0],
+        help="how the pairs' scores are reduced to one",
+    )
+    certify.add_argument(
+        "--max-shift", type=float, default=2.0, help="largest shift between runs [m]"
+    )
+    certify.add_argument(
+        "--min-overlap",
+        type=float,
+        default=100.0,
+        metavar="M",
+        help="least length every pair must share once synchronised [m]",
+    )
+    _add_read_options(certify, tracks=False)
+    certify.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    certify.set_defaults(handler=certify_command.run)
+
+    ride = _subparser(
+        sub,
+        "ride",
+        help="half-car speed sweep: body motion, suspension, tyre load, ISO 2631-1 comfort",
+        description=(
+            "Drive the half-car (the paper's Table 1, or --car FILE) over a road (PATH, a "
+            "directory of passes, -, --class, or by default the averaged bundled passes), "
+            "detrended, at each speed. A two-track file (LEFT and RIGHT channels, or "
+            "--left/--right) is driven on each wheel path, the results side by side."
+        ),
+    )
+    ride.add_argument(
+        "path",
+        nargs="?",
+        metavar="PATH",
+        help="a profile file, a directory or - (default: the bundled passes, averaged)",
+    )
+    _add_ride_options(ride)
+    ride.add_argument(
+        "--class",
+        dest="road_class",
+        metavar="CLASS",
+        help="synthesise an ISO 8608 road instead (default: none)",
+    )
+    ride.add_argument(
+        "--length", type=float, help="synthetic road length [m] (default: 1000, with --class)"
+    )
+    ride.add_argument(
+        "--dx",
+        type=float,
+        help=f"spacing [m]: of the synthetic road (default {SYNTHETIC_DX_M:g}), or to resample "
+        "a PATH to (default: as read)",
+    )
+    ride.add_argument("--seed", type=int, help="synthetic road seed (default: 1, with --class)")
+    _add_track_options(
+        ride,
+        "with --class, drive each wheel path of two correlated synthetic tracks, left and "
+        "right, as for a two-track file (default: one track)",
+    )
+    _add_units(ride, systems=False)
+    ride.add_argument(
+        "--format", choices=FORMATS, help="file format (default: from the content; - : csv)"
+    )
+    _add_channel_and_gaps(ride, tracks=False)
+    _add_pair_options(ride, "of a file of several channels", "; the car drives each wheel path")
+    # ride's own default: a file of LEFT and RIGHT is both tracks (not "the only channel")
+    ride._option_string_actions["--channel"].help = (
+        "one channel of a multi-channel file, by name or 0-based index, the one track "
+        "driven (default: a two-track file's LEFT and RIGHT, or --left/--right, each driven)"
+    )
+    ride.add_argument("--json", action="store_true", help="print JSON instead of a table")
+    ride.set_defaults(handler=ride_command.run)
+
+    survey = _subparser(
+        sub,
+        "survey",
+        help="survey a network: IRI, RN, MRI, HRI, filled length and ISO 8608 class per "
+        "segment of many files, on all cores or a dask cluster",
+        description=(
+            "One table of a row per file, track and segment (Parquet for .parquet, else CSV), "
+            "written atomically, with a summary (files, km, km per ISO 8608 class, the worst "
+            "segments). Each file is read by a worker; a file that fails is an error row and "
+            "never stops the survey. Parts are kept in a hidden directory beside the output "
+            "until it is written, so an interrupted survey continues with --resume."
+        ),
+        epilog="Exit status: 0 every file surveyed, 3 the table is written but some files "
+        "failed (error rows; listed), 2 bad input (one line on stderr), 1 an internal error.",
+    )
+    survey.add_argument(
+        "paths",
+        nargs="+",
+        metavar="SOURCE",
+        help="profile files, directories (recursively), globs or manifest CSVs (a 'path' "
+        "column; optional section, lane, direction, start_m, channel)",
+    )
+    survey.add_argument(
+        "-o", "--output", required=True, metavar="FILE",
+        help="the table: .parquet (pyarrow) or .csv, or - (CSV on stdout)",
+    )
+    survey.add_argument(
+        "--workers", type=int, metavar="N",
+        help="processes on this machine; 1 runs in-process (default: all cores)",
+    )
+    survey.add_argument(
+        "--scheduler", metavar="ADDRESS",
+        help="a dask.distributed scheduler, e.g. tcp://host:8786 (default: none, this machine)",
+    )
+    survey.add_argument(
+        "--segment", type=float, default=100.0, metavar="M", help="reporting segment [m]"
+    )
+    survey.add_argument(
+        "--class-window", type=float, default=1000.0, metavar="M",
+        help="window the ISO 8608 class is fitted over [m]; a segment gets its window's",
+    )
+    survey.add_argument(
+        "--resume", action="store_true",
+        help="reuse the parts an interrupted survey left beside the output (default: start "
+        "afresh)",
+    )
+    _add_read_options(survey, systems=False)
+    survey.add_argument("--json", action="store_true", help="print the summary as JSON")
+    survey.set_defaults(handler=survey_command.run)
+    return parser
+
+
+def _add_track_options(parser: argparse.ArgumentParser, tracks_help: str) -> None:
+    """``--tracks``, ``--track-width``, ``--coherence`` (read by `_track_options`)."""
+    parser.add_argument("--tracks", action="store_true", help=tracks_help)
+    parser.add_argument(
+        "--track-width",
+        type=float,
+        help=f"distance between the tracks [m], with --tracks (default: {TRACK_WIDTH_M:g})",
+    )
+    parser.add_argument(
+        "--coherence",
+        choices=tuple(COHERENCE_MODELS),
+        help="coherence of the tracks, with --tracks: isotropic (Dodds and Robson 1973) or "
+        f"ammon (default: {COHERENCE})",
+    )
+
+
+def _add_analysis_options(parser: argparse.ArgumentParser) -> None:
+    from roadprofile.app.analysis import SURVEY_FIELDS
+
+    parser.add_argument(
+        "paths",
+        nargs="*",
+        metavar="PATH",
+        help="profile files, directories or - (default: the bundled walking-profiler passes)",
+    )
+    parser.add_argument(
+        "--detrend", choices=DETREND_METHODS, default="linear", help="detrending method"
+    )
+    for dest, (method, _, default) in DETREND_OPTIONS.items():
+        what = {
+            "order": "polynomial order",
+            "cutoff": "high-pass cut-off wavelength [m]",
+            "window": "moving-average window [m]",
+        }[dest]
+        parser.add_argument(
+            f"--{dest}",
+            type=int if dest == "order" else float,
+            help=f"{what}, with --detrend {method} (default: {default:g})",
+        )
+    parser.add_argument(
+        "--max-shift",
+        type=float,
+        help="largest shift between passes [m], with two or more passes (default: 2)",
+    )
+    _add_read_options(parser, systems=False)
+    _add_pair_options(parser)
+    group = parser.add_argument_group("survey fields (default: from the file headers)")
+    for name in SURVEY_FIELDS:
+        group.add_argument(f"--{name}", help=f"the survey's {name} (default: from the header)")
+
+
+def _add_ride_options(parser) -> None:
+    parser.add_argument("--speeds", help=f"speeds [km/h] (default: {DEFAULT_SPEEDS})")
+    parser.add_argument(
+        "--car",
+        help="car parameters by Table 1 symbol, JSON or TOML (default: the paper's Table 1)",
+    )
+    parser.add_argument(
+        "--metric", help="sweep column the verdict judges (default: aw_mps2, ISO 2631-1)"
+    )
+    parser.add_argument(
+        "--warning",
+        type=float,
+        metavar="VALUE",
+        help="warning threshold of the metric (default: 0.315 m/s2 on aw_mps2, ISO 2631-1; "
+        "required with another --metric)",
+    )
+    parser.add_argument(
+        "--intervention",
+        type=float,
+        metavar="VALUE",
+        help="intervention threshold of the metric (default: 0.894 m/s2 on aw_mps2; "
+        "required with another --metric)",
+    )
+
+
+def _add_report_options(parser: argparse.ArgumentParser) -> None:
+    group = parser.add_argument_group("report")
+    group.add_argument("--title", help="heading of the report (default: Road profile report)")
+    group.add_argument(
+        "--iri-segment",
+        type=float,
+        metavar="M",
+        help="IRI interval [m] (default: the longest of 10, 20, 25, 50, 100, ... 1000 m that "
+        "gives at least 8 intervals)",
+    )
+    _add_ride_options(group)
+
+
+def _add_read_options(
+    parser: argparse.ArgumentParser, *, tracks: bool = True, systems: bool = True
+) -> None:
+    _add_units(parser, systems=systems)
+    parser.add_argument(
+        "--dx", type=float, help="resample onto this spacing [m] (default: as read)"
+    )
+    parser.add_argument(
+        "--format", choices=FORMATS, help="file format (default: from the content; - : csv)"
+    )
+    _add_channel_and_gaps(parser, tracks=tracks)
+
+
+def _add_units(parser: argparse.ArgumentParser, *, systems: bool = True) -> None:
+    what = "elevation unit of files that do not say it (m, mm, in, ...)"
+    if systems:
+        what += "; or the unit system of the results, si or us (in/mi, ft, in); both may be given"
+    parser.add_argument(
+        "--units",
+        action="append",
+        metavar="UNIT",
+        help=f"{what} (default: metres, noted; si)",
+    )
+
+
+def _add_pair_options(
+    parser: argparse.ArgumentParser, of: str = "of a two-track file, for MRI and HRI",
+    then: str = "",
+) -> None:
+    """``--left`` and ``--right``: the channels of the two wheel paths."""
+    for side in ("left", "right"):
+        parser.add_argument(
+            f"--{side}",
+            metavar="CHANNEL",
+            help=f"the {side} wheel path {of} (default: the channel named {side.upper()}){then}",
+        )
+
+
+def _add_channel_and_gaps(parser: argparse.ArgumentParser, *, tracks: bool = True) -> None:
+    parser.add_argument(
+        "--channel",
+        help="the channel of a multi-channel file, by name or 0-based index "
+        + (
+            "(default: every channel, each a track)"
+            if tracks
+            else "(default: the only one; required for a file of several)"
+        ),
+    )
+    parser.add_argument(
+        "--gaps",
+        choices=GAPS,
+        help="missing elevations: an error, or filled linearly up to --max-gap (default: error)",
+    )
+    parser.add_argument(
+        "--max-gap",
+        type=float,
+        metavar="M",
+        help=f"longest dropout --gaps interpolate fills [m] (default: {MAX_GAP:g})",
+    )
+    parser.add_argument(
+        "--missing",
+        type=float,
+        action="append",
+        metavar="VALUE",
+        help="an elevation value that means no data, e.g. -9999, in the file's unit; "
+        "repeatable (default: none)",
+    )
+    parser.add_argument(
+        "--accept-implausible",
+        action="store_true",
+        help="read elevations no road has (jumps of metres, kilometres off) instead of "
+        "refusing them",
+    )

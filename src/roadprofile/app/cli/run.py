@@ -1,0 +1,88 @@
+"""Running a command: parse, dispatch to its handler, and turn what goes wrong into an exit
+status with one line on stderr (`roadprofile.app.cli.status.ExitStatus`)."""
+
+from __future__ import annotations
+
+import contextlib
+import errno
+import os
+import sys
+from collections.abc import Sequence
+
+from roadprofile.app.cli.inputs import split_units
+from roadprofile.app.cli.parser import build_parser
+from roadprofile.app.cli.status import ExitStatus
+from roadprofile.app.cli.wording import error_text, option_wording
+from roadprofile.profile import ProfileError
+
+__all__ = ["main"]
+
+
+def _one_line_warning(message, category, filename, lineno, line=None) -> str:
+    return f"roadprofile: warning: {option_wording(str(message))}\n"
+
+
+def _silence_stdout() -> None:
+    """After a closed pipe: send what is left to /dev/null, so the exit flush stays quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError, AttributeError):  # no real file behind stdout (tests)
+        pass
+
+
+def _os_error(exc: OSError) -> str:
+    where = f"{exc.filename}: " if exc.filename else ""
+    return f"{where}{(exc.strerror or str(exc)).lower()}"
+
+
+def _run(args) -> ExitStatus:
+    """The handler's status, or the status of what it raised (the line told on stderr)."""
+    command = f"roadprofile {args.command}"
+    try:
+        split_units(args)
+        code = args.handler(args)
+        sys.stdout.flush()
+        return code
+    except BrokenPipeError:  # `roadprofile analyze | head -1`: the reader has what it wanted
+        _silence_stdout()
+        return ExitStatus.OK
+    except ProfileError as exc:
+        print(f"{command}: error: {error_text(exc)}", file=sys.stderr)
+        return ExitStatus.BAD_INPUT
+    except OSError as exc:
+        if exc.errno == errno.EPIPE:
+            _silence_stdout()
+            return ExitStatus.OK
+        print(f"{command}: error: {_os_error(exc)}", file=sys.stderr)
+        return ExitStatus.BAD_INPUT
+    except MemoryError:
+        print(f"{command}: error: not enough memory", file=sys.stderr)
+        return ExitStatus.BAD_INPUT
+    except Exception as exc:  # a bug of ours: one line, and the traceback when asked for
+        if os.environ.get("ROADPROFILE_TRACEBACK"):
+            raise
+        print(
+            f"{command}: internal error: {type(exc).__name__}: {exc} (a bug: please report "
+            "it; ROADPROFILE_TRACEBACK=1 shows where)",
+            file=sys.stderr,
+        )
+        return ExitStatus.INTERNAL
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the ``roadprofile`` command; returns the exit code."""
+    import warnings
+
+    # a file name that is not UTF-8 (surrogate escapes) prints as its own bytes, as ls does
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(AttributeError, ValueError):
+            stream.reconfigure(errors="surrogateescape")
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    shown = warnings.formatwarning
+    warnings.formatwarning = _one_line_warning  # a user reads the message, not our source
+    try:
+        return int(_run(args))
+    finally:
+        warnings.formatwarning = shown

@@ -1,0 +1,97 @@
+"""``roadprofile survey``: a network's table of a row per file, track and segment."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from roadprofile.app.cli import inputs
+from roadprofile.app.cli.options import STDIO
+from roadprofile.app.cli.status import ExitStatus
+from roadprofile.app.cli.wording import UsageError
+
+__all__ = ["run"]
+
+
+def _read_options(args: argparse.Namespace) -> dict:
+    if args.channel is not None:
+        raise UsageError(
+            "--channel: survey takes every channel of each file; pick channels with the "
+            "'channel' column of a manifest CSV"
+        )
+    options = inputs.read_options(args)
+    if args.format is not None:
+        options["format"] = args.format
+    return {k: v for k, v in options.items() if v is not None}
+
+
+def _parts(output: str, resume: bool):
+    """The hidden parts directory beside the output; without --resume, a fresh one."""
+    import shutil
+    from pathlib import Path
+
+    if output == STDIO:
+        if resume:
+            raise UsageError("--resume: needs an output file (-o FILE) to keep parts beside")
+        return None
+    target = Path(output)
+    if target.is_dir():
+        raise UsageError(f"-o: {output} is a directory; give a .parquet or .csv file")
+    parts = target.parent / f".{target.name}.parts"
+    if not resume and parts.exists():
+        shutil.rmtree(parts)
+    return parts
+
+
+def run(args: argparse.Namespace) -> ExitStatus:
+    """``survey``: write the table, then its summary; exit 3 if some files are error rows."""
+    import shutil
+
+    import roadprofile as rp
+    from roadprofile.app import documents, text
+    from roadprofile.app.progress import bar
+    from roadprofile.surveying import connect, write_table
+
+    inputs.refuse_us(args)
+    if args.workers is not None and args.workers < 1:
+        raise UsageError(f"--workers: expected at least 1 process, got {args.workers}")
+    if args.scheduler and args.workers is not None:
+        raise UsageError("--workers: not used with --scheduler (the cluster's workers work)")
+    if args.output == STDIO and args.json:
+        raise UsageError("--json: stdout carries the table with -o -; leave --json out")
+    read_options = _read_options(args)
+    parts = _parts(args.output, args.resume)
+    client = connect(args.scheduler) if args.scheduler else None
+    try:
+        table = rp.survey(
+            args.paths,
+            segment_length=args.segment,
+            class_window=args.class_window,
+            executor=client,
+            workers=args.workers,
+            read_options=read_options,
+            progress=lambda done: bar(done, "surveying"),
+            parts=parts,
+        )
+    finally:
+        if client is not None:
+            client.close()
+    if args.output == STDIO:
+        sys.stdout.write(table.to_csv(index=False))
+    else:
+        write_table(table, args.output)
+    if parts is not None:
+        shutil.rmtree(parts, ignore_errors=True)
+    document = documents.survey_document(
+        table,
+        output=args.output,
+        segment_length=args.segment,
+        class_window=args.class_window,
+        notes=["km and km per class count each file once, by its first track"],
+    )
+    if args.json:
+        print(documents.dumps(document))
+    else:
+        summary = text.survey_text(document)
+        print(summary, file=sys.stderr if args.output == STDIO else sys.stdout)
+    return ExitStatus.SOME_FAILED if document["n_failed"] else ExitStatus.OK
