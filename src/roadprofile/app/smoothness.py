@@ -12,8 +12,6 @@ import dataclasses
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
 from roadprofile.profile import Profile
 
 __all__ = [
@@ -204,31 +202,15 @@ def _rows(frame, units: str, *, heights=()) -> list[dict]:
         if hasattr(index, "left"):
             unit = index.name.rsplit("_", 1)[1]
             row = {f"start_{unit}": float(index.left[i]), f"end_{unit}": float(index.right[i])}
-        row.update({k: _plain(v) for k, v in record.items()})
+        row.update(record)
         rows.append(row)
     return rows
 
 
-def _plain(value):
-    if isinstance(value, (np.integer,)):
-        return int(value)
-    if isinstance(value, (np.floating, float)):
-        return float(value)
-    return value
-
-
-def _value(name: str, value: float | None, units: str) -> tuple[str, float | None]:
-    """(key, value) of an SI quantity in `units`."""
-    from roadprofile.unitsystem import convert_name
-
-    if units == "si":
-        return name, value
-    key, factor = convert_name(name)
-    return key, None if value is None else value * factor
-
-
 def to_document_body(result: Smoothness, units: str = "si") -> dict:
     """The body of ``smoothness --json`` for one file: tracks, pair, settings in `units`."""
+    from roadprofile.app.documents import pair_object
+    from roadprofile.app.units import quantity as _value
     from roadprofile.gaps import total_fraction
 
     tracks = []
@@ -250,15 +232,16 @@ def to_document_body(result: Smoothness, units: str = "si") -> dict:
     pair = None
     if result.pair is not None:
         p = result.pair
-        pair = {
-            "left": p["left"],
-            "right": p["right"],
-            **dict([_value("mri_m_per_km", p["mri"], units)]),
-            **dict([_value("hri_m_per_km", p["hri"], units)]),
-            "ride_number": p["ride_number"],
-            "filled_fraction": float(p["filled_fraction"]),
-            "segments": _rows(p["segments"], units),
-        }
+        pair = pair_object(
+            p["left"],
+            p["right"],
+            p["mri"],
+            p["hri"],
+            p["segments"],
+            units,
+            ride_number=p["ride_number"],
+            filled_fraction=float(p["filled_fraction"]),
+        )
     s = result.settings
     band = s["blanking_band_m"]
     settings = {
@@ -266,9 +249,6 @@ def to_document_body(result: Smoothness, units: str = "si") -> dict:
         **dict([_value("base_length_m", s["base_length_m"], units)]),
         "threshold": str(s["threshold"]),
     }
-    from roadprofile.unitsystem import convert_name
-
-    name = "blanking_band_m"
-    band_key, factor = (name, 1.0) if units == "si" else convert_name(name, height=True)
-    settings[band_key] = band * factor
+    band_key, band = _value("blanking_band_m", band, units, height=True)
+    settings[band_key] = band
     return {"tracks": tracks, "pair": pair, "settings": settings}
