@@ -343,13 +343,14 @@ def build_parser() -> argparse.ArgumentParser:
     ride.add_argument(
         "--format", choices=FORMATS, help="file format (default: from the content; - : csv)"
     )
-    _add_channel_and_gaps(ride, tracks=False)
-    _add_pair_options(ride, "of a file of several channels", "; the car drives each wheel path")
     # ride's own default: a file of LEFT and RIGHT is both tracks (not "the only channel")
-    ride._option_string_actions["--channel"].help = (
-        "one channel of a multi-channel file, by name or 0-based index, the one track "
-        "driven (default: a two-track file's LEFT and RIGHT, or --left/--right, each driven)"
+    _add_channel_and_gaps(
+        ride,
+        channel_help="one channel of a multi-channel file, by name or 0-based index, the one "
+        "track driven (default: a two-track file's LEFT and RIGHT, or --left/--right, each "
+        "driven)",
     )
+    _add_pair_options(ride, "of a file of several channels", "; the car drives each wheel path")
     ride.add_argument("--json", action="store_true", help="print JSON instead of a table")
     ride.set_defaults(handler=ride_command.run)
 
@@ -532,16 +533,17 @@ def _add_pair_options(
         )
 
 
-def _add_channel_and_gaps(parser: argparse.ArgumentParser, *, tracks: bool = True) -> None:
-    parser.add_argument(
-        "--channel",
-        help="the channel of a multi-channel file, by name or 0-based index "
-        + (
+def _add_channel_and_gaps(
+    parser: argparse.ArgumentParser, *, tracks: bool = True, channel_help: str | None = None
+) -> None:
+    """``--channel`` (`channel_help`, else as `tracks` says), then the dropout options."""
+    if channel_help is None:
+        channel_help = "the channel of a multi-channel file, by name or 0-based index " + (
             "(default: every channel, each a track)"
             if tracks
             else "(default: the only one; required for a file of several)"
-        ),
-    )
+        )
+    parser.add_argument("--channel", help=channel_help)
     parser.add_argument(
         "--gaps",
         choices=GAPS,
