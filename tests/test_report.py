@@ -508,7 +508,7 @@ def test_a_failing_figure_leaves_no_partial_file(bundled, tmp_path, monkeypatch)
     def broken(_analysis):
         raise RuntimeError("figure failed")
 
-    monkeypatch.setattr(report, "_ride_figure", broken)
+    monkeypatch.setattr(report.figures, "ride_figure", broken)
     target = tmp_path / "report.html"
     with pytest.raises(RuntimeError, match="figure failed"):
         report.write(analysis, target)

@@ -1,0 +1,185 @@
+"""The HTML report of an `Analysis`: passes, statistics, PSD and ISO 8608 class, IRI, ride.
+
+A view only: `roadprofile.app.analysis.analyze` computes the numbers; `render` formats them
+into plain values (text, table rows, PNG figures as data URIs) and fills the Jinja2 templates
+of ``roadprofile/app/templates`` with them, into one self-contained page; `write` writes it
+atomically.
+"""
+
+from __future__ import annotations
+
+import functools
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+from roadprofile.app.analysis import AVERAGE, SURVEY_FIELDS
+from roadprofile.app.report import ride, sections, smoothness
+from roadprofile.app.report.cells import FOLD_ROWS, METRIC_NAMES, Cell, Row, track_text
+from roadprofile.app.report.figures import DPI
+from roadprofile.profile import ProfileError
+
+__all__ = [
+    "DPI",
+    "FOLD_ROWS",
+    "METRIC_NAMES",
+    "SECTIONS",
+    "TEMPLATE",
+    "Cell",
+    "Row",
+    "context",
+    "environment",
+    "render",
+    "write",
+]
+
+#: The sections of the report, in order: anchor -> heading.
+SECTIONS = {
+    "summary": "Summary",
+    "passes": "Passes and their repeatability",
+    "profile": "Averaged, detrended profile",
+    "statistics": "Statistics of the elevations",
+    "psd": "Displacement PSD and ISO 8608 class",
+    "iri": "International Roughness Index",
+    "smoothness": "Smoothness",
+    "paths": "Wheel paths: MRI and HRI",
+    "ride": "Ride: half-car speed sweep",
+    "methods": "Methods",
+}
+#: The page template (in ``roadprofile/app/templates``); it includes the others.
+TEMPLATE = "report.html.j2"
+# notes of the analysis shown in each section (the report's summary shows what was read)
+_NOTES = {"summary": ("input",), "methods": (), "smoothness": (), "paths": ()}
+
+
+@functools.cache
+def environment():
+    """The Jinja2 environment of the report's templates (autoescaped, strict)."""
+    import jinja2
+
+    return jinja2.Environment(
+        loader=jinja2.PackageLoader("roadprofile.app", "templates"),
+        autoescape=jinja2.select_autoescape(("html", "j2")),
+        undefined=jinja2.StrictUndefined,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+
+
+def _title(analysis) -> str:
+    """The page's title: the analysis's, and the wheel path every section is of, if one."""
+    path = track_text(analysis.track)
+    return analysis.title if path is None else f"{analysis.title}: {path}"
+
+
+def _header(analysis) -> dict:
+    import roadprofile
+
+    return {
+        "track": track_text(analysis.track),
+        "survey": [(name.capitalize(), analysis.survey.get(name)) for name in SURVEY_FIELDS],
+        "sources": list(analysis.sources),
+        "created": analysis.created.strftime("%Y-%m-%d %H:%M %Z").strip(),
+        "software": f"roadprofile {roadprofile.__version__}",
+    }
+
+
+def _notes(analysis) -> dict[str, list[str]]:
+    notes = {
+        key: [
+            text for section in _NOTES.get(key, (key,)) for text in analysis.notes.get(section, ())
+        ]
+        for key in SECTIONS
+    }
+    # a smoothness that failed is noted under the IRI: its note belongs to its own section
+    failed = [text for text in notes["iri"] if text.startswith(smoothness.FAILED_NOTE)]
+    notes["iri"] = [text for text in notes["iri"] if text not in failed]
+    notes["smoothness"] = failed
+    return notes
+
+
+def context(analysis) -> dict[str, Any]:
+    """The values the templates show: text, table rows (`Row`, `Cell`) and figure URIs.
+
+    Every figure is drawn here; the templates only place and escape what they are given.
+    """
+    import roadprofile
+
+    return {
+        "title": _title(analysis),
+        "version": roadprofile.__version__,
+        "sections": SECTIONS,
+        "average": AVERAGE,
+        "header": _header(analysis),
+        "notes": _notes(analysis),
+        "summary": sections.summary_section(analysis),
+        "passes": sections.passes_section(analysis),
+        "profile": sections.profile_section(analysis),
+        "statistics": sections.statistics_section(analysis),
+        "psd": sections.psd_section(analysis),
+        "iri": sections.iri_section(analysis),
+        "smoothness": smoothness.smoothness_section(analysis),
+        "paths": smoothness.paths_section(analysis),
+        "ride": ride.ride_section(analysis),
+        "methods": ride.methods_section(analysis),
+    }
+
+
+def _chunks(analysis) -> Iterator[str]:
+    return environment().get_template(TEMPLATE).generate(context(analysis))
+
+
+# -- the page ------------------------------------------------------------------------------
+def render(analysis) -> str:
+    """The report of `analysis` as one self-contained HTML page (no external resource).
+
+    Parameters
+    ----------
+    analysis : roadprofile.app.analysis.Analysis
+        From `roadprofile.app.analysis.analyze`.
+
+    Returns
+    -------
+    str
+        The HTML text: figures are PNG images in ``data:`` URIs, the styles in one
+        ``<style>`` element, links only to anchors of the page itself.
+    """
+    return "".join(_chunks(analysis))
+
+
+def write(analysis, path: str | Path) -> Path:
+    """Write the report of `analysis` to `path`, atomically.
+
+    The page goes to a temporary file beside `path` that replaces it only once complete:
+    on any error `path` is left as it was (absent or with its old content).
+
+    Parameters
+    ----------
+    analysis : roadprofile.app.analysis.Analysis
+        From `roadprofile.app.analysis.analyze`.
+    path : str or Path
+        The file to write (usually ``*.html``).
+
+    Returns
+    -------
+    Path
+        `path`.
+
+    Raises
+    ------
+    ProfileError
+        If the directory of `path` does not exist or `path` is a directory.
+    """
+    from roadprofile.io.atomic import atomic_write
+
+    path = Path(path)
+    directory = path.parent if str(path.parent) else Path(".")
+    if not directory.is_dir():
+        raise ProfileError(
+            f"{path}: directory {directory} does not exist; cannot write the report"
+        )
+    if path.is_dir():
+        raise ProfileError(f"{path}: a directory; expected a file name for the report")
+    atomic_write(path, _chunks(analysis))
+    return path
