@@ -19,6 +19,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile.app.conditions import iri_condition
+from roadprofile.app.smoothness_details import SmoothnessDetails, smoothness_details
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 
@@ -146,6 +147,11 @@ class Analysis:
     expected_iris : dict of str to ExpectedIri or None
         `expected_iri_of` each fit of `fits`: the IRI a Gaussian road of the fitted
         spectrum, and of its class, would have on average.
+    smoothness_details : roadprofile.app.smoothness_details.SmoothnessDetails or None
+        With `smoothness`: the continuous IRI of `road`, the threshold in m/km and the
+        constants the smoothness ran with.
+    class_limits : (float, float) or None
+        The Gd(n0) limits [m^3] of the ISO 8608 class of `fit` (upper: inf for the last).
     """
 
     title: str
@@ -176,6 +182,8 @@ class Analysis:
     smoothness: Any = None
     pair: Any = None
     expected_iris: Mapping[str, Any] = dataclasses.field(default_factory=dict)
+    smoothness_details: SmoothnessDetails | None = None
+    class_limits: tuple[float, float] | None = None
 
     @property
     def road_label(self) -> str:
@@ -230,12 +238,15 @@ class ExpectedIri:
     dx : float or None
         The spacing [m] the values are for (that of the profile: what ``roadprofile.iri``
         computes at it), or None for the IRI's continuous definition.
+    class_gd_n0 : float
+        The class's geometric mean Gd(n0) [m^3] `of_class` is for.
     """
 
     fitted: float
     of_class: float
     road_class: str
     dx: float | None
+    class_gd_n0: float = math.nan
 
 
 def expected_iri_of(fit) -> ExpectedIri | None:
@@ -256,7 +267,7 @@ def expected_iri_of(fit) -> ExpectedIri | None:
     fitted = iso8608.expected_iri(fit.gd_n0, fit.w, band=band, dx=dx)
     level = iso8608.class_gd_n0(fit.road_class)
     of_class = iso8608.expected_iri(level, iso8608.W, band=band, dx=dx)
-    return ExpectedIri(float(fitted), float(of_class), fit.road_class, dx)
+    return ExpectedIri(float(fitted), float(of_class), fit.road_class, dx, float(level))
 
 
 class _Notes:
@@ -663,6 +674,7 @@ def analyze(
         )
 
     road_smoothness = _smoothness(road, road_label, notes) if smoothness else None
+    details = None if road_smoothness is None else smoothness_details(road_smoothness)
     car_used = table = limits = None
     speeds: tuple[float, ...] = ()
     if ride:
@@ -709,7 +721,19 @@ def analyze(
         track=track,
         smoothness=road_smoothness,
         expected_iris=expected,
+        smoothness_details=details,
+        class_limits=_class_limits(fit),
     )
+
+
+def _class_limits(fit) -> tuple[float, float] | None:
+    """The Gd(n0) limits [m^3] of the ISO 8608 class of `fit` (None: no fit)."""
+    if fit is None:
+        return None
+    from roadprofile import iso8608
+
+    limits = iso8608.classes().loc[fit.road_class]
+    return float(limits["gd_n0_lower_m3"]), float(limits["gd_n0_upper_m3"])
 
 
 def _smoothness(road: Profile, label: str, notes: _Notes):

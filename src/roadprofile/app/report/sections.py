@@ -193,12 +193,10 @@ def statistics_section(analysis) -> dict:
     }
 
 
-def _fit_rows(fit) -> list[Row]:
-    from roadprofile import iso8608
-
-    limits = iso8608.classes().loc[fit.road_class]
+def _fit_rows(analysis) -> list[Row]:
+    fit = analysis.fit
     lo, hi = fit.gd_n0_ci
-    lower, upper = limits["gd_n0_lower_m3"], limits["gd_n0_upper_m3"]
+    lower, upper = analysis.class_limits
     band = "one-third octave" if fit.fraction == 3 else "octave"
     return [
         Row("class", [text_cell("road_class", fit.road_class, colspan=2)], "ISO 8608 class"),
@@ -249,7 +247,7 @@ def psd_section(analysis) -> dict | None:
         return None
     return {
         "figure": figures.psd_figure(analysis),
-        "fit": _fit_rows(analysis.fit) if analysis.fit is not None else None,
+        "fit": _fit_rows(analysis) if analysis.fit is not None else None,
     }
 
 
@@ -266,15 +264,9 @@ def _expected_iri(analysis) -> dict | None:
         "road_class": expected.road_class,
         "gd_n0": fmt_micro(fit.gd_n0),
         "w": f"{fit.w:.2f}",
-        "class_gd_n0": fmt_micro(_class_level(expected.road_class)),
+        "class_gd_n0": fmt_micro(expected.class_gd_n0),
         "dx": None if expected.dx is None else f"{expected.dx:g}",
     }
-
-
-def _class_level(letter: str) -> float:
-    from roadprofile import iso8608
-
-    return iso8608.class_gd_n0(letter)
 
 
 def iri_section(analysis) -> dict | None:

@@ -24,26 +24,6 @@ from roadprofile.app.report.cells import (
 FAILED_NOTE = "smoothness: "
 
 
-def _threshold_m_per_km(threshold: Any) -> float:
-    """The localized-roughness threshold of the settings (as given, with its unit) in m/km."""
-    from roadprofile.continuous import _threshold
-
-    return _threshold(tuple(threshold) if isinstance(threshold, list) else threshold)
-
-
-def _profilograph_defaults() -> dict[str, Any]:
-    """The parameters `roadprofile.profile_index` ran with (the analysis takes its defaults)."""
-    import inspect
-
-    import roadprofile as rp
-
-    return {
-        name: parameter.default
-        for name, parameter in inspect.signature(rp.profile_index).parameters.items()
-        if parameter.default is not inspect.Parameter.empty
-    }
-
-
 def smoothness_section(analysis) -> dict:
     """The ride statistics of the road: IRI, RN, PI, must-grind bumps, localized roughness."""
     failed = any(t.startswith(FAILED_NOTE) for t in analysis.notes.get("iri", ()))
@@ -51,13 +31,13 @@ def smoothness_section(analysis) -> dict:
     section: dict[str, Any] = {"asked": result is not None or failed, "computed": False}
     if result is None:
         return section
-    import roadprofile as rp
 
     track = smoothness_track(analysis)
     settings = result.settings
     pi = track.profile_index
     base = settings["base_length_m"]
-    limit = _threshold_m_per_km(settings["threshold"])
+    details = analysis.smoothness_details
+    limit = details.threshold_m_per_km
     overall = [
         Row("iri", iri_cells("iri", track.iri), "IRI (ASTM E1926) [m/km, in/mi, FHWA]"),
         Row(
@@ -118,7 +98,6 @@ def smoothness_section(analysis) -> dict:
             number_cell("filled_m", row.filled_m, fixed(row.filled_m, 2)),
         ]
         stretches.append(Row(f"stretch {i + 1}", cells))
-    continuous = rp.iri_continuous(track.profile, base_length=base)
     from_to = ["from [m]", "to [m]"]
     iri_headers = ["IRI [m/km]", "IRI [in/mi]", "FHWA condition"]
     section.update(
@@ -169,7 +148,7 @@ def smoothness_section(analysis) -> dict:
             stretches,
             css="data narrow",
         ),
-        figure=figures.continuous_figure(analysis, continuous, limit, track.localized),
+        figure=figures.continuous_figure(analysis, details.continuous_iri, limit, track.localized),
     )
     return section
 
@@ -230,13 +209,12 @@ def smoothness_methods(analysis) -> dict | None:
     """The parameters the smoothness ran with, and the constants no standard confirmed."""
     if analysis.smoothness is None:
         return None
-    from roadprofile.profilograph import FRAMES
-    from roadprofile.ridenumber import RN_CAR, RN_COEFFICIENT
+    details = analysis.smoothness_details
 
     settings = analysis.smoothness.settings
-    pi = _profilograph_defaults()
+    pi = details.profilograph
     base = settings["base_length_m"]
-    wheels = FRAMES["california"]
+    wheels = details.wheels
     return {
         "segment_length": f"{settings['segment_length_m']:g}",
         "band": f"{settings['blanking_band_m'] * 1e3:g}",
@@ -247,8 +225,8 @@ def smoothness_methods(analysis) -> dict | None:
         "bump_length_ft": f"{pi['bump_length'] / 0.3048:.0f}",
         "wheels": len(wheels),
         "truck_spread": f"{wheels[5] - wheels[0]:.2g}",
-        "rn_car": ", ".join(f"{k} {v:g}{_RN_UNITS[k]}" for k, v in RN_CAR.items()),
-        "rn_coefficient": f"{RN_COEFFICIENT:g}",
+        "rn_car": ", ".join(f"{k} {v:g}{_RN_UNITS[k]}" for k, v in details.rn_car.items()),
+        "rn_coefficient": f"{details.rn_coefficient:g}",
         "base_length": f"{base:g}",
         "base_length_ft": f"{base / 0.3048:.0f}",
         "threshold": str(settings["threshold"]),
