@@ -16,6 +16,10 @@ __all__ = [
     "FT_PER_M",
     "IN_PER_M",
     "IN_PER_MI_PER_M_PER_KM",
+    "M_PER_FT",
+    "M_PER_IN",
+    "M_PER_KM_PER_IN_PER_MI",
+    "M_PER_MI",
     "UNIT_SYSTEMS",
     "check_units",
     "convert",
@@ -29,6 +33,12 @@ IN_PER_MI_PER_M_PER_KM = 1.609344 / 0.0254
 #: Feet and inches per metre.
 FT_PER_M = 1.0 / 0.3048
 IN_PER_M = 1.0 / 0.0254
+#: Metres per inch, foot and mile (exact: the international inch is 25.4 mm), and 1 in/mi
+#: in m/km: to divide by, for the values a division by the unit gives.
+M_PER_IN = 0.0254
+M_PER_FT = 0.3048
+M_PER_MI = 1609.344
+M_PER_KM_PER_IN_PER_MI = 0.0254 / 1.609344
 
 # SI suffix -> (US suffix, factor); `_m` is a distance (ft) unless the caller names it a height
 _ROUGHNESS = ("_m_per_km", "_in_per_mi", IN_PER_MI_PER_M_PER_KM)

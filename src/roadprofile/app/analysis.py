@@ -47,8 +47,8 @@ __all__ = [
 #: Label of the averaged passes (no pass is ever labelled so: see `pass_labels`).
 AVERAGE = "average"
 #: Where a note belongs: what was read, the passes, the detrended profile, its statistics,
-#: the PSD and ISO 8608 class, the IRI, the ride.
-NOTE_SECTIONS = ("input", "passes", "profile", "statistics", "psd", "iri", "ride")
+#: the PSD and ISO 8608 class, the IRI, the smoothness, the ride.
+NOTE_SECTIONS = ("input", "passes", "profile", "statistics", "psd", "iri", "smoothness", "ride")
 #: The fields a road agency puts at the head of a report, in order.
 SURVEY_FIELDS = ("section", "lane", "direction", "operator", "date", "device")
 # header keys (lower case) that mean a survey field, beside the field's own name
@@ -739,7 +739,7 @@ def _class_limits(fit) -> tuple[float, float] | None:
 def _smoothness(road: Profile, label: str, notes: _Notes):
     from roadprofile.app.smoothness import smoothness
 
-    return notes.attempt("iri", "smoothness", lambda: smoothness({label: road}))
+    return notes.attempt("smoothness", "smoothness", lambda: smoothness({label: road}))
 
 
 def pair_of(left: Analysis, right: Analysis, *, segment_length: float | None = None) -> dict:

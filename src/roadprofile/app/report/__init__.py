@@ -49,7 +49,7 @@ SECTIONS = {
 #: The page template (in ``roadprofile/app/templates``); it includes the others.
 TEMPLATE = "report.html.j2"
 # notes of the analysis shown in each section (the report's summary shows what was read)
-_NOTES = {"summary": ("input",), "methods": (), "smoothness": (), "paths": ()}
+_NOTES = {"summary": ("input",), "methods": (), "paths": ()}
 
 
 @functools.cache
@@ -86,17 +86,13 @@ def _header(analysis) -> dict:
 
 
 def _notes(analysis) -> dict[str, list[str]]:
-    notes = {
+    """The notes each section shows: those of its sections of the analysis (`_NOTES`)."""
+    return {
         key: [
             text for section in _NOTES.get(key, (key,)) for text in analysis.notes.get(section, ())
         ]
         for key in SECTIONS
     }
-    # a smoothness that failed is noted under the IRI: its note belongs to its own section
-    failed = [text for text in notes["iri"] if text.startswith(smoothness.FAILED_NOTE)]
-    notes["iri"] = [text for text in notes["iri"] if text not in failed]
-    notes["smoothness"] = failed
-    return notes
 
 
 def context(analysis) -> dict[str, Any]:

@@ -11,8 +11,9 @@ from collections.abc import Callable, Sequence
 from typing import Any, NamedTuple
 
 from roadprofile.app.analysis import DETREND_NONE
-from roadprofile.app.conditions import IN_PER_MI, IRI_BANDS, iri_condition
+from roadprofile.app.conditions import IRI_BANDS, iri_condition
 from roadprofile.profile import Profile
+from roadprofile.unitsystem import M_PER_FT, M_PER_IN, M_PER_KM_PER_IN_PER_MI, M_PER_MI
 
 #: Rows above which a table is folded into a <details> element.
 FOLD_ROWS = 20
@@ -159,7 +160,7 @@ def verdict_css(verdict: str) -> str:
 
 
 def in_per_mi(iri_m_per_km: float) -> float:
-    return iri_m_per_km / IN_PER_MI
+    return iri_m_per_km / M_PER_KM_PER_IN_PER_MI
 
 
 def iri_text(iri_m_per_km: float) -> str:
@@ -171,12 +172,12 @@ def iri_bands() -> list[dict[str, str]]:
     bands, lower = [], None
     for rating, upper, _ in IRI_BANDS:
         if lower is None:
-            in_mi, m_km = f"below {upper:g}", f"below {upper * IN_PER_MI:.2f}"
+            in_mi, m_km = f"below {upper:g}", f"below {upper * M_PER_KM_PER_IN_PER_MI:.2f}"
         elif math.isinf(upper):
-            in_mi, m_km = f"above {lower:g}", f"above {lower * IN_PER_MI:.2f}"
+            in_mi, m_km = f"above {lower:g}", f"above {lower * M_PER_KM_PER_IN_PER_MI:.2f}"
         else:
             in_mi = f"{lower:g}–{upper:g}"
-            m_km = f"{lower * IN_PER_MI:.2f}–{upper * IN_PER_MI:.2f}"
+            m_km = f"{lower * M_PER_KM_PER_IN_PER_MI:.2f}–{upper * M_PER_KM_PER_IN_PER_MI:.2f}"
         bands.append({"rating": rating, "m_per_km": m_km, "in_per_mi": in_mi})
         lower = upper
     return bands
@@ -211,7 +212,7 @@ def smoothness_track(analysis):
 
 
 def pi_in_per_mi(pi_mm_per_km: float) -> float:
-    return pi_mm_per_km / (1e3 * IN_PER_MI)
+    return pi_mm_per_km / (1e3 * M_PER_KM_PER_IN_PER_MI)
 
 
 def from_to_cells(interval) -> list[Cell]:
@@ -238,3 +239,18 @@ def ride_table(analysis):
     if pair is not None and pair.get("sweep") is not None:
         return pair["sweep"]
     return analysis.sweep
+
+
+def inches(metres: float) -> float:
+    """A height [m] in inches (`roadprofile.unitsystem`)."""
+    return metres / M_PER_IN
+
+
+def feet(metres: float) -> float:
+    """A length [m] in feet (`roadprofile.unitsystem`)."""
+    return metres / M_PER_FT
+
+
+def miles(metres: float) -> float:
+    """A length [m] in miles (`roadprofile.unitsystem`)."""
+    return metres / M_PER_MI

@@ -7,7 +7,7 @@ import io
 from collections.abc import Callable
 from typing import Any
 
-from roadprofile.app.report.cells import detrend_text, ride_table
+from roadprofile.app.report.cells import detrend_text, feet, ride_table
 
 #: Resolution of the embedded PNG figures [dots per inch].
 DPI = 110
@@ -159,6 +159,6 @@ def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
         ax.set_xlim(analysis.road.start, analysis.road.end)
         ax.set_ylim(bottom=0.0)
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
-        ax.set_title(f"Continuous IRI over a {base:g} m ({base / 0.3048:.0f} ft) base length")
+        ax.set_title(f"Continuous IRI over a {base:g} m ({feet(base):.0f} ft) base length")
 
     return _figure(draw, (9.0, 3.4), "continuous IRI along the road with the threshold line")

@@ -8,11 +8,14 @@ from roadprofile.app.report import figures
 from roadprofile.app.report.cells import (
     Row,
     data_table,
+    feet,
     fixed,
     fmt_int,
     from_to_cells,
     in_per_mi,
+    inches,
     iri_cells,
+    miles,
     number_cell,
     pi_in_per_mi,
     smoothness_track,
@@ -20,13 +23,11 @@ from roadprofile.app.report.cells import (
     track_text,
 )
 
-# the start of the note of a smoothness that failed (analysis._Notes.attempt, section "iri")
-FAILED_NOTE = "smoothness: "
-
 
 def smoothness_section(analysis) -> dict:
     """The ride statistics of the road: IRI, RN, PI, must-grind bumps, localized roughness."""
-    failed = any(t.startswith(FAILED_NOTE) for t in analysis.notes.get("iri", ()))
+    # a smoothness that failed left its note (and no result) in its own section
+    failed = bool(analysis.notes.get("smoothness"))
     result = analysis.smoothness
     section: dict[str, Any] = {"asked": result is not None or failed, "computed": False}
     if result is None:
@@ -80,7 +81,7 @@ def smoothness_section(analysis) -> dict:
             number_cell("end", row.end_m, fixed(row.end_m, 2)),
             number_cell("length", row.length_m, fixed(row.length_m, 2)),
             number_cell("height", height, fixed(height, 1, 1e3)),
-            number_cell("height_in", height / 0.0254, fixed(height / 0.0254, 2)),
+            number_cell("height_in", inches(height), fixed(inches(height), 2)),
             number_cell("at", row.at_m, fixed(row.at_m, 2)),
             number_cell("filled_m", row.filled_m, fixed(row.filled_m, 2)),
         ]
@@ -105,7 +106,7 @@ def smoothness_section(analysis) -> dict:
         path=track_text(analysis.track) or track.channel,
         overall=overall,
         segment_length=f"{settings['segment_length_m']:g}",
-        segment_length_us=f"{settings['segment_length_m'] / 1609.344:g}",
+        segment_length_us=f"{miles(settings['segment_length_m']):g}",
         segments=data_table(
             [*from_to, *iri_headers, "Ride Number [–]", "filled [%]"], segments, css="data narrow"
         ),
@@ -115,7 +116,7 @@ def smoothness_section(analysis) -> dict:
             css="data narrow",
         ),
         band=f"{settings['blanking_band_m'] * 1e3:g}",
-        band_in=f"{settings['blanking_band_m'] / 0.0254:.2g}",
+        band_in=f"{inches(settings['blanking_band_m']):.2g}",
         bump_count=len(bumps),
         bumps=data_table(
             [
@@ -133,7 +134,7 @@ def smoothness_section(analysis) -> dict:
         threshold=str(settings["threshold"]),
         threshold_m_per_km=f"{limit:.2f}",
         base_length=f"{base:g}",
-        base_length_ft=f"{base / 0.3048:.0f}",
+        base_length_ft=f"{feet(base):.0f}",
         stretch_count=len(stretches),
         stretches=data_table(
             [
@@ -218,16 +219,16 @@ def smoothness_methods(analysis) -> dict | None:
     return {
         "segment_length": f"{settings['segment_length_m']:g}",
         "band": f"{settings['blanking_band_m'] * 1e3:g}",
-        "band_in": f"{settings['blanking_band_m'] / 0.0254:.2g}",
-        "scallop_height_in": f"{pi['min_scallop_height'] / 0.0254:.2g}",
-        "scallop_width_ft": f"{pi['min_scallop_width'] / 0.3048:.2g}",
-        "bump_height_in": f"{pi['bump_height'] / 0.0254:.2g}",
-        "bump_length_ft": f"{pi['bump_length'] / 0.3048:.0f}",
+        "band_in": f"{inches(settings['blanking_band_m']):.2g}",
+        "scallop_height_in": f"{inches(pi['min_scallop_height']):.2g}",
+        "scallop_width_ft": f"{feet(pi['min_scallop_width']):.2g}",
+        "bump_height_in": f"{inches(pi['bump_height']):.2g}",
+        "bump_length_ft": f"{feet(pi['bump_length']):.0f}",
         "wheels": len(wheels),
         "truck_spread": f"{wheels[5] - wheels[0]:.2g}",
         "rn_car": ", ".join(f"{k} {v:g}{_RN_UNITS[k]}" for k, v in details.rn_car.items()),
         "rn_coefficient": f"{details.rn_coefficient:g}",
         "base_length": f"{base:g}",
-        "base_length_ft": f"{base / 0.3048:.0f}",
+        "base_length_ft": f"{feet(base):.0f}",
         "threshold": str(settings["threshold"]),
     }
