@@ -401,7 +401,26 @@ def _overlap(profiles: list[Profile], labels: list[str]) -> list[np.ndarray]:
     return [p.elevation[i : i + count] for p, i in zip(profiles, starts, strict=True)]
 
 
-def average(passes: Sequence[Profile], *, align: bool = True, max_shift: float = 2.0) -> Profile:
+def _check_aligned(aligned, passes: list[Profile]) -> list[Profile] | None:
+    """`aligned` (`align` of `passes`, reused) checked against `passes`; None stays None."""
+    if aligned is None:
+        return None
+    aligned = _check_passes(aligned)
+    if len(aligned) != len(passes) or any("shift_m" not in p.meta for p in aligned):
+        raise ProfileError(
+            f"aligned: expected align(passes) of the {len(passes)} passes (each with "
+            "meta['shift_m']), as `align` returns them"
+        )
+    return aligned
+
+
+def average(
+    passes: Sequence[Profile],
+    *,
+    align: bool = True,
+    max_shift: float = 2.0,
+    aligned: Sequence[Profile] | None = None,
+) -> Profile:
     """The point-by-point mean of the passes over their common overlap.
 
     Parameters
@@ -413,6 +432,9 @@ def average(passes: Sequence[Profile], *, align: bool = True, max_shift: float =
         trusted (passes off the first pass's grid are put on it by a cubic spline).
     max_shift : float, default 2.0
         Largest shift searched when aligning [m].
+    aligned : sequence of Profile, optional
+        ``align(passes, max_shift=max_shift)``, when the caller has it already: averaged
+        as they are, without aligning the passes again (the same result, bit for bit).
 
     Returns
     -------
@@ -435,9 +457,12 @@ def average(passes: Sequence[Profile], *, align: bool = True, max_shift: float =
     passes = _check_passes(passes)
     max_shift = _check_max_shift(max_shift)
     labels = [_label(i, p) for i, p in enumerate(passes)]
-    if align:
+    on_grid = _check_aligned(aligned, passes)  # aligned by the caller, or None
+    if on_grid is not None and not align:
+        raise ProfileError("aligned: given with align=False; expected align=True (the default)")
+    if on_grid is None and align:
         on_grid = _align(passes, max_shift)
-    else:
+    elif on_grid is None:
         ref = passes[0]
         on_grid = [
             _on_grid(
@@ -598,7 +623,12 @@ _PAIR_COMPARISONS: dict[str, Callable[[_Pair], dict[str, float]]] = {
 }
 
 
-def repeatability(passes: Sequence[Profile], *, max_shift: float = 2.0):
+def repeatability(
+    passes: Sequence[Profile],
+    *,
+    max_shift: float = 2.0,
+    aligned: Sequence[Profile] | None = None,
+):
     """How well each pair of passes agrees once aligned, in elevation and over the IRI band.
 
     Parameters
@@ -608,6 +638,10 @@ def repeatability(passes: Sequence[Profile], *, max_shift: float = 2.0):
     max_shift : float, default 2.0
         Largest shift searched [m], either way (both for ``shift_m`` and for the
         IRI-filtered profiles).
+    aligned : sequence of Profile, optional
+        ``align(passes, max_shift=max_shift)``, when the caller has it already: the pairs
+        with the first pass take their shift from it instead of searching again (the same
+        result, bit for bit).
 
     Returns
     -------
@@ -672,12 +706,16 @@ def repeatability(passes: Sequence[Profile], *, max_shift: float = 2.0):
 
     passes = _check_passes(passes)
     max_shift = _check_max_shift(max_shift)
+    aligned = _check_aligned(aligned, passes)
     rows = []
     for i, j in combinations(range(len(passes)), 2):
         a, b = passes[i], passes[j]
         labels = (_label(i, a), _label(j, b))
-        shift = _find_shift(a, b, max_shift, labels)
-        b_on_a = _on_grid(b, a, shift, step=f"aligned to {labels[0]}")
+        if i == 0 and aligned is not None:  # pass j as `align` put it on pass 0's grid
+            shift, b_on_a = float(aligned[j].meta["shift_m"]), aligned[j]
+        else:
+            shift = _find_shift(a, b, max_shift, labels)
+            b_on_a = _on_grid(b, a, shift, step=f"aligned to {labels[0]}")
         za, zb = _overlap([a, b_on_a], list(labels))
         row = {
             "pass_i": i,

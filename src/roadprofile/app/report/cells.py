@@ -236,8 +236,8 @@ def iri_cells(field: str, value: Any) -> list[Cell]:
 def ride_table(analysis):
     """The sweep the report shows: of both wheel paths for a pair, else of the profile."""
     pair = analysis.pair
-    if pair is not None and pair.get("sweep") is not None:
-        return pair["sweep"]
+    if pair is not None and pair.sweep is not None:
+        return pair.sweep
     return analysis.sweep
 
 

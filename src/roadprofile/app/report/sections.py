@@ -109,8 +109,8 @@ def summary_section(analysis) -> dict:
         items.append(
             (
                 "Wheel paths (ASTM E1926)",
-                f"MRI {iri_text(pair['mri'])}: {condition_of(pair['mri'])}; "
-                f"HRI {iri_text(pair['hri'])}: {condition_of(pair['hri'])} (FHWA)",
+                f"MRI {iri_text(pair.mri)}: {condition_of(pair.mri)}; "
+                f"HRI {iri_text(pair.hri)}: {condition_of(pair.hri)} (FHWA)",
             )
         )
     return {"warnings": list(analysis.warnings), "items": items}

@@ -161,7 +161,7 @@ def paths_section(analysis) -> dict:
     if pair is None:
         return section
     paths = []
-    for name, value in pair["iri"].items():
+    for name, value in pair.iri.items():
         if value is None:
             cells = [
                 text_cell("iri", "–"),
@@ -172,22 +172,22 @@ def paths_section(analysis) -> dict:
             cells = iri_cells("iri", value)
         paths.append(Row(str(name), [text_cell("path", track_text(name) or name), *cells]))
     overall = [
-        Row(key, [text_cell("index", text), *iri_cells("iri", pair[key])])
+        Row(key, [text_cell("index", text), *iri_cells("iri", getattr(pair, key))])
         for key, text in (
             ("mri", "MRI (mean of the two paths' IRI)"),
             ("hri", "HRI (IRI of the paths' average)"),
         )
     ]
     rows = []
-    for interval, row in pair["segments"].iterrows():
+    for interval, row in pair.segments.iterrows():
         cells = from_to_cells(interval)
         cells += iri_cells("mri", row["mri_m_per_km"]) + iri_cells("hri", row["hri_m_per_km"])
         rows.append(Row(f"{interval.left:g}", cells))
     headers = ["IRI [m/km]", "IRI [in/mi]", "FHWA condition"]
     units = ["[m/km]", "[in/mi]", "FHWA condition"]
     section.update(
-        left=track_text(pair["left"]),
-        right=track_text(pair["right"]),
+        left=track_text(pair.left),
+        right=track_text(pair.right),
         shown=track_text(analysis.track),
         paths=data_table(["wheel path", *headers], paths, css="data narrow"),
         overall=data_table(["index", *headers], overall, css="data narrow"),
@@ -196,7 +196,7 @@ def paths_section(analysis) -> dict:
             rows,
             css="data narrow",
         ),
-        interval=f"{pair['segments'].index[0].length:g}" if len(pair["segments"]) else "–",
+        interval=f"{pair.segments.index[0].length:g}" if len(pair.segments) else "–",
     )
     return section
 
