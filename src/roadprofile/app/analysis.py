@@ -170,6 +170,8 @@ class Analysis:
         constants the smoothness ran with.
     class_limits : (float, float) or None
         The Gd(n0) limits [m^3] of the ISO 8608 class of `fit` (upper: inf for the last).
+    car_changed : tuple of str
+        The parameters of `car` that differ from the source paper's Table 1.
     """
 
     title: str
@@ -202,6 +204,7 @@ class Analysis:
     expected_iris: Mapping[str, ExpectedIri | None] = dataclasses.field(default_factory=dict)
     smoothness_details: SmoothnessDetails | None = None
     class_limits: tuple[float, float] | None = None
+    car_changed: tuple[str, ...] = ()
 
     @property
     def road_label(self) -> str:
@@ -470,7 +473,18 @@ def analyze(
         expected_iris=expected,
         smoothness_details=details,
         class_limits=_class_limits(fit),
+        car_changed=_changed(car_used),
     )
+
+
+def _changed(car: HalfCar | None) -> tuple[str, ...]:
+    """The parameters of `car` that differ from Table 1 (`vehicle.HalfCar()`)."""
+    if car is None:
+        return ()
+    from vehicle.halfcar import HalfCar
+
+    table1 = HalfCar().to_dict()
+    return tuple(k for k, v in car.to_dict().items() if table1.get(k) != v)
 
 
 def _class_limits(fit) -> tuple[float, float] | None:

@@ -101,7 +101,11 @@ def _elevation_unit(profile: Profile) -> str:
 
 
 def _unit_metres(unit: str) -> float:
-    from roadprofile.io._common import UNITS
+    """Metres per `unit`, as the readers know the unit names (1 for an unknown one)."""
+    try:  # the io package split by job names its unit table publicly
+        from roadprofile.io.units import UNITS
+    except ImportError:  # until that split is merged
+        from roadprofile.io._common import UNITS
 
     return UNITS.get(unit.lower(), 1.0)
 

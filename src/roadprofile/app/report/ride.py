@@ -137,7 +137,7 @@ def methods_section(analysis) -> dict:
             "warning": f"{limits.warning:.3g}",
             "intervention": f"{limits.intervention:.3g}",
             "source": limits.source,
-            "car_caption": car_caption(analysis.car),
+            "car_caption": car_caption(analysis),
             "car": [
                 Row(
                     symbol,
@@ -165,15 +165,11 @@ def methods_section(analysis) -> dict:
     }
 
 
-def car_caption(car) -> str:
+def car_caption(analysis) -> str:
     """Where the car's parameters come from: Table 1, or which of them were changed."""
-    from vehicle.halfcar import HalfCar
-
-    table1 = HalfCar().to_dict()
-    changed = [k for k, v in car.to_dict().items() if table1.get(k) != v]
-    if not changed:
+    if not analysis.car_changed:
         return "Table 1 of the source paper."
-    return f"Table 1 of the source paper, except {', '.join(changed)} (as given)."
+    return f"Table 1 of the source paper, except {', '.join(analysis.car_changed)} (as given)."
 
 
 def versions() -> str:
