@@ -172,7 +172,7 @@ def roughness(
     pair : callable
         ``pair(tracks)``: the (left, right) channel names of a file's wheel paths, or None.
     speed_kmh : float
-        Quarter-car speed; the IRI's is 80 km/h (`roadprofile.smoothness.quartercar.IRI_SPEED_KMH`).
+        Quarter-car speed; the IRI's is 80 km/h (`smoothness.quartercar.IRI_SPEED_KMH`).
     segment_length : float, optional
         Interval [m] of the per-interval values (default: none).
     """
