@@ -163,3 +163,73 @@ def test_no_module_uses_another_modules_private_names(path):
 @pytest.mark.parametrize("path", sorted((SRC / "smoothness").glob("*.py")), ids=lambda p: p.name)
 def test_smoothness_modules_stay_short(path):
     assert len(path.read_text().splitlines()) <= 600
+
+
+# -- one run per road and parameters within an analysis ---------------------------------------
+@pytest.fixture
+def simulations(monkeypatch):
+    """The profiles the quarter car was simulated over (not merely asked for)."""
+    calls = []
+    real = quartercar.simulate
+
+    def counted(profile, **kwargs):
+        calls.append((profile.name, kwargs["car"] is quartercar.GOLDEN_CAR))
+        return real(profile, **kwargs)
+
+    monkeypatch.setattr(quartercar, "simulate", counted)
+    return calls
+
+
+def test_within_shared_runs_each_road_is_simulated_once_and_the_numbers_are_the_same(
+    simulations,
+):
+    alone = (rp.iri(LEFT), rp.iri(LEFT, segment_length=50.0), rp.iri_continuous(LEFT))
+    assert len(simulations) == 3
+    simulations.clear()
+    with quartercar.shared_runs():
+        shared = (rp.iri(LEFT), rp.iri(LEFT, segment_length=50.0), rp.iri_continuous(LEFT))
+        rp.localized_roughness(LEFT, threshold="1 m/km")
+        rp.iri(RIGHT)
+        rp.ride_number(LEFT)  # the RN's own car: another run
+    assert simulations == [("LEFT", True), ("RIGHT", True), ("LEFT", False)]
+    assert shared[0] == alone[0]
+    pd.testing.assert_series_equal(shared[1], alone[1], check_exact=True)
+    pd.testing.assert_series_equal(shared[2], alone[2], check_exact=True)
+
+
+def test_a_shared_run_is_read_only_and_let_go_after_the_block():
+    with quartercar.shared_runs():
+        out, _ = quartercar.run(LEFT)
+        assert quartercar.run(LEFT)[0] is out
+        with pytest.raises(ValueError):
+            out[0] = 1.0
+    assert quartercar.run(LEFT)[0] is not out
+
+
+def test_roads_with_other_samples_or_spacing_are_never_shared():
+    twin = rp.Profile(LEFT.elevation.copy(), LEFT.dx, name="twin")
+    coarser = rp.Profile(LEFT.elevation, 2 * LEFT.dx)
+    with quartercar.shared_runs():
+        out, _ = quartercar.run(LEFT)
+        assert quartercar.run(twin)[0] is not out  # equal samples elsewhere: its own run
+        assert quartercar.run(coarser)[0].size != 0 and quartercar.run(coarser)[0] is not out
+        assert quartercar.run(LEFT, speed_kmh=50.0)[0] is not out
+
+
+def test_analyze_runs_the_quarter_car_once_per_track(simulations):
+    """The bundled passes: one IRI run per pass and the average; the repeatability's
+    IRI-filtered cross-correlation filters each pair's overlap (ProVAL's definition), two
+    more runs a pair; the report's smoothness adds no IRI run and one Ride Number run."""
+    from roadprofile.app.analysis import analyze
+
+    passes = rp.datasets.walking_profiler()
+    analyze(passes, ride=False)
+    golden = [name for name, is_golden in simulations if is_golden]
+    n_pairs = len(passes) * (len(passes) - 1) // 2
+    whole = [name for name in golden if name]  # the pair overlaps are unnamed profiles
+    assert sorted(whole) == sorted([p.name for p in passes] + ["average"])
+    assert len(golden) == len(passes) + 1 + 2 * n_pairs
+    simulations.clear()
+    analyze(passes, ride=False, smoothness=True)
+    assert sum(1 for _, is_golden in simulations if not is_golden) == 1  # the RN's car
+    assert sum(1 for name, is_golden in simulations if is_golden and name) == len(passes) + 1

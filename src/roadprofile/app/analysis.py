@@ -39,6 +39,7 @@ from roadprofile.app.plausibility import (
 from roadprofile.app.smoothness_details import SmoothnessDetails, smoothness_details
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
+from roadprofile.smoothness import one_run_per_road
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -287,6 +288,7 @@ def _detrended(profile: Profile, method: str, options: Mapping[str, Any]) -> Pro
     return rp.detrend(profile, method, **options)
 
 
+@one_run_per_road
 def analyze(
     passes: Profile | Sequence[Profile],
     *,
@@ -500,10 +502,13 @@ def _class_limits(fit) -> tuple[float, float] | None:
 def _iri(
     profile: Profile, label: str, interval: float | None, notes: Notes
 ) -> tuple[float | None, pd.Series | None]:
-    """IRI of `profile` [m/km] overall and, for an `interval` [m], per interval (or None)."""
+    """IRI of `profile` [m/km] overall and, for an `interval` [m], per interval (or None).
+
+    Asked apart, so that a failing interval leaves the overall IRI; one quarter-car run
+    serves both (`analyze` runs as `one_run_per_road`).
+    """
     import roadprofile as rp
 
-    # one quarter-car run: switch to iri_summary (overall and per interval from one run)
     overall = notes.attempt("iri", "IRI", lambda: float(rp.iri(profile)), label)
     if interval is None or overall is None:
         return overall, None

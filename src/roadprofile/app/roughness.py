@@ -13,6 +13,7 @@ from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING
 
 from roadprofile.profile import Profile
+from roadprofile.smoothness import one_run_per_road
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -156,6 +157,7 @@ def _pair(names, tracks: Mapping[str, Profile], speed_kmh: float, segment_length
     )
 
 
+@one_run_per_road
 def roughness(
     files: Iterable[Tracks],
     *,

@@ -13,6 +13,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from roadprofile.profile import Profile
+from roadprofile.smoothness import one_run_per_road
 
 __all__ = [
     "DEFAULT_SEGMENT_M",
@@ -82,6 +83,7 @@ class Smoothness:
     settings: Mapping[str, Any]
 
 
+@one_run_per_road
 def smoothness(
     tracks: Mapping[str, Profile],
     *,

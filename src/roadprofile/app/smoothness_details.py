@@ -13,10 +13,6 @@ from collections.abc import Mapping
 from types import MappingProxyType
 from typing import TYPE_CHECKING
 
-from roadprofile.smoothness.continuous import parse_threshold
-from roadprofile.smoothness.profilograph import FRAMES
-from roadprofile.smoothness.ridenumber import RN_CAR, RN_COEFFICIENT
-
 if TYPE_CHECKING:
     import pandas as pd
 
@@ -68,6 +64,9 @@ def _defaults(function) -> dict[str, object]:
 def smoothness_details(result: Smoothness) -> SmoothnessDetails:
     """The `SmoothnessDetails` of a smoothness of one track (the road of an analysis)."""
     import roadprofile as rp
+    from roadprofile.smoothness.continuous import parse_threshold
+    from roadprofile.smoothness.profilograph import FRAMES
+    from roadprofile.smoothness.ridenumber import RN_CAR, RN_COEFFICIENT
 
     track = next(iter(result.tracks.values()))
     settings = result.settings

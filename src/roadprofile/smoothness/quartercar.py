@@ -1,11 +1,14 @@
 """The quarter car, written once: the IRI's Golden Car (ASTM E1926) and the RN filter (E1489).
 
-Parameters, ODE, exact discretisation, filter sections; `run`; `overlap`, `segment_means`.
+Parameters, ODE, exact discretisation, filter sections; `run` (once per road within
+`shared_runs`); `overlap`, `segment_means`.
 """
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+import contextlib
+from collections.abc import Iterator, Mapping
+from contextvars import ContextVar
 from functools import lru_cache
 from types import MappingProxyType
 
@@ -31,6 +34,8 @@ __all__ = [
     "run",
     "sections",
     "segment_means",
+    "shared_runs",
+    "simulate",
     "speed_ms",
     "state_transition",
 ]
@@ -205,7 +210,7 @@ def sections(
 
 
 # -- running it over a profile -----------------------------------------------------------
-def run(
+def simulate(
     profile: Profile,
     *,
     speed_kmh: float = IRI_SPEED_KMH,
@@ -213,10 +218,9 @@ def run(
     base_length: float = BASE_LENGTH_M,
     requirement: str = IRI_REQUIREMENT,
 ) -> tuple[np.ndarray, int]:
-    """Run a quarter car over a profile: its output Z1 - Z3 [m/m] after each slope sample.
+    """Simulate a quarter car over a profile: its output Z1 - Z3 [m/m] after each slope sample.
 
-    The one place the quarter car runs: the IRI, MRI/HRI, continuous IRI, localized
-    roughness, the IRI filter and the Ride Number all call it (as ``quartercar.run``).
+    The one place the quarter car is simulated; the statistics call it through `run`.
 
     Parameters
     ----------
@@ -273,6 +277,74 @@ def run(
     for num, den in sections(profile.dx / speed, car):
         out += lfilter(num, den, slope - s0)
     return out, k
+
+
+# the runs of the current `shared_runs` block: key -> (the elevations, the run)
+_SHARED: ContextVar[dict | None] = ContextVar("quartercar_shared_runs", default=None)
+
+
+@contextlib.contextmanager
+def shared_runs() -> Iterator[None]:
+    """A block within which the quarter car runs once per road and set of parameters.
+
+    An analysis that takes the IRI, its segments, the continuous IRI and the localized
+    roughness of one wheel path asks `run` four times for the same output; inside this
+    block the first call simulates and the others get the same (read-only) arrays. Roads
+    are told apart by their samples (the same read-only array, spacing and parameters),
+    so a result is never shared between different roads. Blocks nest (the outer one
+    holds); the runs are let go at its end.
+    """
+    if _SHARED.get() is not None:
+        yield
+        return
+    token = _SHARED.set({})
+    try:
+        yield
+    finally:
+        _SHARED.reset(token)
+
+
+def _shared_key(profile, speed_kmh, car, base_length, requirement) -> tuple | None:
+    """What identifies a run exactly, or None where the arguments cannot be a key (then
+    `simulate` runs and reports their error)."""
+    if not isinstance(profile, Profile) or not isinstance(car, Mapping):
+        return None
+    z = profile.elevation
+    try:
+        parameters_ = tuple(sorted((str(k), float(v)) for k, v in car.items()))
+        return (
+            z.__array_interface__["data"][0], z.size, z.strides, profile.dx,
+            float(speed_kmh), parameters_, float(base_length), requirement,
+        )
+    except (TypeError, ValueError):
+        return None
+
+
+def run(
+    profile: Profile,
+    *,
+    speed_kmh: float = IRI_SPEED_KMH,
+    car: Mapping[str, float] = GOLDEN_CAR,
+    base_length: float = BASE_LENGTH_M,
+    requirement: str = IRI_REQUIREMENT,
+) -> tuple[np.ndarray, int]:
+    """The quarter car's output over a profile (see `simulate`), once per road in a block.
+
+    The one entry the IRI, MRI/HRI, continuous IRI, localized roughness, the IRI filter and
+    the Ride Number call (as ``quartercar.run``). Outside `shared_runs` it simulates every
+    time; inside, a road already run with the same parameters gets the same output back
+    (read-only). Parameters and returns as `simulate`.
+    """
+    options = dict(speed_kmh=speed_kmh, car=car, base_length=base_length, requirement=requirement)
+    shared = _SHARED.get()
+    key = None if shared is None else _shared_key(profile, **options)
+    if key is None:
+        return simulate(profile, **options)
+    if key not in shared:
+        out, k = simulate(profile, **options)
+        out.flags.writeable = False
+        shared[key] = (profile.elevation, (out, k))  # the elevations kept: the key stays theirs
+    return shared[key][1]
 
 
 def _initial_slope(profile: Profile, requirement: str) -> float:
