@@ -1,0 +1,216 @@
+"""The JSON of the other commands: synth, classify, iri, ride, certify and survey."""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+from roadprofile.app.documents.core import (
+    condition_object,
+    envelope,
+    fit_object,
+    pair_object,
+    ride_object,
+    sweep_rows,
+)
+from roadprofile.app.units import interval_rows, quantity
+
+__all__ = [
+    "certify_document",
+    "classify_document",
+    "iri_document",
+    "ride_document",
+    "survey_document",
+    "synth_document",
+]
+
+
+def _iri_track(track, system: str, rated: bool) -> dict:
+    """One track of ``iri --json``: its IRI, FHWA rating, filled share, per-interval values."""
+    key, value = quantity("iri_m_per_km", track.iri_m_per_km, system)
+    return {
+        "channel": track.channel,
+        key: value,
+        "filled_fraction": track.filled_fraction,
+        "iri_condition": condition_object(track.iri_m_per_km) if rated else None,
+        "iri_segments": (
+            interval_rows(track.segments, system) if track.segments is not None else []
+        ),
+    }
+
+
+
+def classify_document(result) -> dict:
+    """``classify --json`` of a `roadprofile.app.roughness.Classification`: a row per track
+    (label, source, channel, iso8608, iri_m_per_km)."""
+    rows = [
+        {
+            "label": track.label,
+            "source": track.source,
+            "channel": track.channel,
+            "iso8608": fit_object(track.fit, track.expected),
+            "iri_m_per_km": track.iri_m_per_km,
+        }
+        for track in result.tracks
+    ]
+    return envelope("classify", {"files": rows}, notes=result.notes, warnings=result.warnings)
+
+
+def iri_document(result, *, units: str = "si") -> dict:
+    """``iri --json`` of a `roadprofile.app.roughness.Roughness`: a row per file (source,
+    label, each track's IRI, rating and segments, the pair's MRI and HRI)."""
+    rows = []
+    for entry in result.files:
+        pair = entry.pair
+        rows.append(
+            {
+                "label": entry.label,
+                "source": entry.source,
+                "tracks": [_iri_track(t, units, result.rated) for t in entry.tracks],
+                "pair": None
+                if pair is None
+                else pair_object(
+                    pair.left,
+                    pair.right,
+                    pair.mri_m_per_km,
+                    pair.hri_m_per_km,
+                    pair.segments,
+                    units,
+                    filled_fraction=pair.filled_fraction,
+                ),
+            }
+        )
+    body = {"speed_kmh": result.speed_kmh, "units": units, "files": rows}
+    return envelope("iri", body, notes=result.notes, warnings=result.warnings)
+
+
+def certify_document(body: Mapping[str, Any], *, notes=()) -> dict:
+    """``certify --json``: `roadprofile.certify`'s result (``Certification.to_dict``)."""
+    return envelope("certify", dict(body), notes=notes)
+
+
+def synth_document(road, *, output: str, tracks=(), notes=()) -> dict:
+    """``synth --json``: what was written and how it was made (`tracks`: both wheel tracks)."""
+    meta = road.meta
+    body = {
+        "output": output,
+        "profile": {
+            "label": road.name,
+            "n_samples": int(road.n),
+            "dx_m": float(road.dx),
+            "length_m": float(road.length),
+            "std_m": float(road.elevation.std()),
+        },
+        "synthesis": {
+            "road_class": meta.get("road_class"),
+            "gd_n0_m3": meta.get("gd_n0"),
+            "w": meta.get("w"),
+            "seed": meta.get("seed"),
+            "method": meta.get("method"),
+            "distribution": meta.get("distribution", "gaussian"),
+            "kurtosis": meta.get("kurtosis"),
+        },
+        "tracks": None
+        if not tracks
+        else {
+            "track_width_m": float(meta["track_width"]),
+            "coherence": str(meta["coherence"]),
+            "profiles": [
+                {
+                    "track": str(track.meta["track"]),
+                    "v_m": float(track.meta["v"]),
+                    "label": track.name,
+                    "std_m": float(track.elevation.std()),
+                }
+                for track in tracks
+            ],
+        },
+        "events": [
+            {
+                "shape": event["shape"],
+                "at_m": float(event["at"]),
+                "height_m": float(event["height"]),
+                "length_m": float(event["length"]),
+            }
+            for event in meta.get("events", ())
+        ],
+        "history": list(road.history),
+    }
+    return envelope("synth", body, notes=notes)
+
+
+
+def _road_object(road) -> dict:
+    return {
+        "label": road.name,
+        "n_samples": int(road.n),
+        "dx_m": float(road.dx),
+        "length_m": float(road.length),
+        "history": list(road.history),
+    }
+
+
+def ride_document(road, car, table, *, channels=None, notes=(), warnings=()) -> dict:
+    """``ride --json``: the road, then the car, the verdict's limits and the sweep.
+
+    For a two-track road (`road` the (left, right) pair of a `vehicle.sweep` table indexed
+    by track, `channels` their channel names) ``tracks`` replaces ``road`` and ``sweep``:
+    a row per wheel path, ``left`` then ``right``, with its channel, road and sweep.
+    """
+    ride = ride_object(car, table)
+    if channels is None:
+        body = {"road": _road_object(road), **ride}
+        return envelope("ride", body, notes=notes, warnings=warnings)
+    del ride["sweep"]  # per track below
+    names = list(table.index.get_level_values("track").unique())
+    tracks = [
+        {
+            "track": name,
+            "channel": channel,
+            "road": _road_object(profile),
+            "sweep": sweep_rows(table.xs(name, level="track")),
+        }
+        for name, channel, profile in zip(names, channels, road, strict=True)
+    ]
+    body = {"tracks": tracks, **ride}
+    return envelope("ride", body, notes=notes, warnings=warnings)
+
+
+def survey_document(
+    table, *, output: str, segment_length: float, class_window: float, worst: int = 5, notes=()
+) -> dict:
+    """``survey --json``: files ok and failed, km surveyed, km per ISO 8608 class, the worst
+    segments by IRI, and each failure (also a warning).
+
+    Lengths are of road: each file counts once, by the segments of its first track (the
+    left wheel path of a pair), and so does its km per class.
+    """
+    rows = table[table["error"].isna()]
+    failed = table[table["error"].notna()]
+    first = rows.groupby("source", sort=False)["track"].transform("first") == rows["track"]
+    road = rows[first]
+    length = road["end_m"] - road["start_m"]
+    classes = length.groupby(road["iso8608_class"].fillna("-")).sum().sort_index()
+    columns = ["source", "track", "start_m", "end_m", "iri_m_per_km"]
+    worst_rows = rows.nlargest(worst, "iri_m_per_km")[columns].to_dict(orient="records")
+    sources = list(dict.fromkeys(table["source"]))
+    pairs = zip(failed["source"], failed["error"], strict=True)
+    failures = [{"source": s, "error": e} for s, e in pairs]
+    body = {
+        "output": output,
+        "segment_length_m": float(segment_length),
+        "class_window_m": float(class_window),
+        "n_files": len(sources),
+        "n_ok": len(sources) - len(failures),
+        "n_failed": len(failures),
+        "n_segments": int(len(road)),
+        "length_km": float(length.sum()) / 1000.0,
+        "classes": [
+            {"road_class": None if name == "-" else name, "length_km": float(km) / 1000.0}
+            for name, km in classes.items()
+        ],
+        "worst": worst_rows,
+        "failed": failures,
+    }
+    warnings = [f"{f['source']}: {f['error']}" for f in failures]
+    return envelope("survey", body, notes=notes, warnings=warnings)
