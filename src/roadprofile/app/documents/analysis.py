@@ -116,9 +116,47 @@ def _analysis_body(analysis: Analysis) -> dict:
             "iri_condition": condition_object(analysis.iri),
             "iri_segments": segments_list(analysis.iri_segments, analysis.road),
         },
+        "psd": _psd_object(analysis),
+        "smoothness": _smoothness_object(analysis),
         "ride": ride_object(analysis.car, analysis.sweep),
         "history": list(analysis.road.history),
     }
+
+
+def _psd_object(analysis: Analysis) -> dict | None:
+    """The displacement PSD of the road the report draws, and its class's Gd(n0) limits."""
+    spectrum = analysis.spectrum
+    if spectrum is None:
+        return None
+    limits = analysis.class_limits
+    return {
+        "method": spectrum.meta.get("method"),
+        "window": spectrum.meta.get("window"),
+        "segment_length_m": spectrum.segment_length,
+        "n_segments": spectrum.n_segments,
+        "dn_cycles_per_m": spectrum.dn,
+        "class_limits_gd_n0_m3": None if limits is None else list(limits),
+        "n_cycles_per_m": spectrum.n.tolist(),
+        "gd_m3": spectrum.gd.tolist(),
+    }
+
+
+def _smoothness_object(analysis: Analysis) -> dict | None:
+    """The road's smoothness as the report shows it (with ``report`` or ``--report``)."""
+    from roadprofile.app.smoothness import to_document_body
+
+    if analysis.smoothness is None:
+        return None
+    body = to_document_body(analysis.smoothness)
+    details = analysis.smoothness_details
+    if details is not None:
+        trace = details.continuous_iri
+        body["continuous_iri"] = {
+            "threshold_m_per_km": details.threshold_m_per_km,
+            "distance_m": trace.index.to_numpy().tolist(),
+            "iri_m_per_km": trace.to_numpy().tolist(),
+        }
+    return body
 
 
 def _option_keys(options: Mapping[str, Any]) -> dict:
