@@ -8,6 +8,7 @@ from scipy import signal
 
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum, iso8608
+from roadprofile.iso8608 import estimation
 
 # ISO 8608, the table of road classes, Gd(n0) [1e-6 m^3] at n0 = 0.1 cycles/m:
 # lower limit, geometric mean, upper limit (A has no lower, H no upper limit)
@@ -383,7 +384,7 @@ def test_leakage_model_is_the_mean_welch_value_of_many_roads():
         for s in range(100)
     ]
     mean = np.mean([s.gd for s in spectra], axis=0)
-    estimator = iso8608._estimator(spectra[0])
+    estimator = estimation.estimator_of(spectra[0])
     k = np.arange(3, 11)
     ratio, _ = estimator.mean_ratio(k, 2.0, iso8608.BAND)
     observed = mean[k] / iso8608.model(spectra[0].n[k], 64e-6)

@@ -125,9 +125,9 @@ def test_the_normality_tests_are_the_public_statsmodels_functions():
 def test_the_iso8608_fit_uses_the_statsmodels_api_objects():
     import statsmodels.api as sm
 
-    from roadprofile.iso8608 import _Statsmodels
+    from roadprofile.iso8608.regression import Statsmodels
 
-    names = _Statsmodels()
+    names = Statsmodels()
     assert names.OLS is sm.OLS and names.GLM is sm.GLM and names.add_constant is sm.add_constant
     assert names.families is sm.families
 

@@ -3,7 +3,41 @@
 `classes` gives the table A-H, `fit` the level (and slope) fitted to a PSD over the band
 0.011-2.83 cycles/m with its 95 % interval, `classify` the letter; `model` the fitted form;
 `expected_iri` the mean IRI of a Gaussian road of a given spectrum, `gd_from_iri` the reverse.
+
+The modules, by job: `classtable` (the class table), `estimation` (the PSD estimator and the
+band means), `regression` (the statsmodels GLMs), `fitting` (`fit`, `classify`,
+`Iso8608Fit`), `roughness` (`expected_iri`, `gd_from_iri`, `iri_response`).
 """
 
-from roadprofile.iso8608.fitting import *  # noqa: F403
-from roadprofile.iso8608.fitting import __all__  # noqa: F401
+from roadprofile.iso8608.classtable import (
+    BAND,
+    CLASS_NAMES,
+    N0,
+    OMEGA0,
+    W,
+    class_gd_n0,
+    class_of,
+    classes,
+    model,
+)
+from roadprofile.iso8608.fitting import FRACTIONS, Iso8608Fit, classify, fit
+from roadprofile.iso8608.roughness import expected_iri, gd_from_iri, iri_response
+
+__all__ = [
+    "N0",
+    "OMEGA0",
+    "W",
+    "BAND",
+    "CLASS_NAMES",
+    "classes",
+    "class_gd_n0",
+    "class_of",
+    "model",
+    "fit",
+    "classify",
+    "Iso8608Fit",
+    "FRACTIONS",
+    "expected_iri",
+    "gd_from_iri",
+    "iri_response",
+]

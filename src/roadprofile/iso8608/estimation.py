@@ -1,0 +1,305 @@
+"""The estimator of `roadprofile.psd` on a Gaussian road, and the values the fit takes.
+
+`Estimator` (degrees of freedom, leakage, spectral windows), `BandMeans`, `raw_values`.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+
+from roadprofile.iso8608.classtable import N0, W
+from roadprofile.spectrum import Spectrum
+
+# the window leakage between FFT-grid values: lags considered, and a correlation^2 so small
+# that it is left out (a Hann window has 4/9 at one bin, 1/36 at two, then nothing)
+_MAX_LAG = 64
+_NEGLIGIBLE = 1e-6
+# the mean of a windowed estimate: the window's spectral response on a grid of 1/_PAD bin,
+# integrated exactly for the lowest _EXACT_BINS bins over _REACH bins either side, beyond
+# that its 1/k^2 tail; a bin whose mean would change by more than _OUTSIDE_SHARE if the
+# power law went on below the band is left out (its value says more about the road outside
+# the band than inside)
+_PAD = 32
+_EXACT_BINS = 64
+_REACH = 32
+_OUTSIDE_SHARE = 0.01
+# the detrending of each segment: the polynomial degrees it removes
+_DETREND_TERMS = {"constant": 1, "linear": 2, False: 0}
+
+
+# -- the scatter of the PSD values ------------------------------------------------------
+
+
+class Estimator:
+    """How the values of a spectrum made by `roadprofile.psd` scatter on a Gaussian road.
+
+    ``dof`` is the equivalent number of degrees of freedom of one FFT-grid value (a Welch
+    average of overlapping periodograms), ``corr2[l]`` the correlation of two values ``l``
+    bins apart (leakage through the window), ``nyquist`` the grid index of the Nyquist
+    value (a real coefficient, with half the degrees of freedom) or None.
+
+    References
+    ----------
+    P. D. Welch, IEEE Trans. Audio Electroacoust. 15(2), 70-73 (1967): the variance of an
+    average of overlapping windowed periodograms;
+    D. B. Percival, A. T. Walden, Spectral Analysis for Physical Applications, Cambridge
+    University Press (1993), ch. 6: equivalent degrees of freedom of WOSA estimates, and
+    the correlation of a tapered periodogram at neighbouring frequencies.
+    """
+
+    def __init__(
+        self,
+        window: np.ndarray,
+        n_segments: int,
+        step: int,
+        dn: float,
+        name: str | None = None,
+        detrend: Any = None,
+    ):
+        size = window.size
+        self.window_name, self.detrend, self.size = name, detrend, size
+        energy = np.dot(window, window)
+        lags = np.arange(1, n_segments)
+        shared = np.array(
+            [
+                np.dot(window[: size - m * step], window[m * step :]) if m * step < size else 0.0
+                for m in lags
+            ]
+        )
+        overlap2 = (shared / energy) ** 2
+        self.dof = 2.0 * n_segments / (1.0 + 2.0 * np.sum((1.0 - lags / n_segments) * overlap2))
+        squared = window**2
+        leak = np.abs(np.fft.rfft(squared)[: _MAX_LAG + 1] / squared.sum()) ** 2
+        negligible = np.flatnonzero(leak < _NEGLIGIBLE)
+        self.corr2 = leak[: negligible[0]] if negligible.size else leak
+        self.dn = dn
+        self.nyquist = size // 2 if size % 2 == 0 else None
+
+    @property
+    def inflation(self) -> float:
+        """Variance of a sum of many neighbouring values over that of as many independent ones."""
+        return float(1.0 + 2.0 * np.sum(self.corr2[1:]))
+
+    def grid_index(self, n: np.ndarray) -> np.ndarray:
+        return np.rint(n / self.dn).astype(np.int64)
+
+    def mean_ratio(
+        self, k: np.ndarray, w: float, band: tuple[float, float]
+    ) -> tuple[np.ndarray, np.ndarray] | None:
+        """Mean of the estimate at grid bins `k` over the power law there, and its share
+        from below ``band[0]`` were the law to go on there; None if the window is unknown.
+
+        The estimate of one segment at bin k is ``|sum_t g_t z_t|^2`` with ``g`` the window
+        times ``exp(-2 pi i k t / N)`` less its projection on the detrended polynomials, so
+        its mean over a road of PSD Gd is the integral of Gd against ``|G_k(u)|^2``, the
+        spectral response of ``g`` (Percival & Walden, ch. 6: the spectral window of a
+        tapered, detrended periodogram). Gd is the power law inside `band` and 0 outside:
+        a convex spectrum seen through the window's main lobe reads high by about
+        ``w (w + 1) / (6 k^2)`` for a Hann window (11 % at k = 3, 1 % at k = 10).
+        """
+        if self.window_name is None or self.detrend not in _DETREND_TERMS:
+            return None
+        lo, hi = band[0] / self.dn, band[1] / self.dn
+        within, below = _window_means(self.window_name, self.size, self.detrend, w, lo, hi)
+        ratio, share = np.ones(k.size), np.zeros(k.size)
+        exact = k < within.size
+        ratio[exact], share[exact] = within[k[exact]], below[k[exact]] / (
+            within[k[exact]] + below[k[exact]]
+        )
+        # beyond the exact bins the excess falls off as 1/k^2 (the second moment of the
+        # main lobe against the curvature of the power law)
+        last = within.size - 1
+        ratio[~exact] = 1.0 + (within[last] - 1.0) * (last / k[~exact]) ** 2
+        return ratio, share
+
+
+@lru_cache(maxsize=64)
+def _window_means(
+    name: str, size: int, detrend: Any, w: float, lo: float, hi: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Mean estimate over the power law at bins 0.._EXACT_BINS: from `lo`-`hi` and below."""
+    u, response = _spectral_windows(name, size, detrend)
+    magnitude = np.abs(u)
+    # the power law (|u| / k)^-w over the band, and below it; u = 0 carries no weight
+    law = np.where(magnitude > 0, magnitude, np.inf) ** -w
+    scale = np.arange(response.shape[0], dtype=np.float64) ** w
+    within = scale * (response @ np.where((magnitude >= lo) & (magnitude <= hi), law, 0.0))
+    below = scale * (response @ np.where(magnitude < lo, law, 0.0))
+    within.flags.writeable = below.flags.writeable = False
+    return within, below
+
+
+@lru_cache(maxsize=8)
+def _spectral_windows(name: str, size: int, detrend: Any) -> tuple[np.ndarray, np.ndarray]:
+    """``|G_k(u)|^2`` for bins k = 0.._EXACT_BINS on u = -span..span bins by 1/_PAD.
+
+    Scaled so that a flat spectrum gives 1: ``sum over u of |G_k|^2 / (N sum w^2 _PAD)``.
+    """
+    from scipy import signal
+
+    window = signal.get_window(name, size)
+    t = np.arange(size) - 0.5 * (size - 1)
+    terms = _DETREND_TERMS[detrend]
+    basis = np.linalg.qr(np.vander(t / size, terms, increasing=True))[0] if terms else None
+    span = min(_EXACT_BINS + _REACH, size // 2)
+    bins = min(_EXACT_BINS, size // 2)
+    u = np.arange(-span * _PAD, span * _PAD + 1) / _PAD
+
+    def response(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
+        # sum_t x_t exp(-2 pi i u t / N) at u = lo..hi bins by 1/_PAD: a chirp z-transform,
+        # without the FFT of _PAD N points a periodogram of a long profile would need
+        points = int(round((hi - lo) * _PAD)) + 1
+        return signal.zoom_fft(values, [lo, hi], m=points, fs=size, endpoint=True, axis=0)
+
+    k = np.arange(bins + 1)[:, None]
+    shifted = response(window, -span, span + bins)  # the window at u + k
+    g = shifted[np.arange(u.size) + k * _PAD]
+    if basis is not None:
+        polys = response(basis, -span, span)  # (grid, terms)
+        # projections of window * exp(-2 pi i k t / N) on the polynomials: at u = k
+        weights = response(basis * window[:, None], 0, bins)[:: _PAD]
+        g -= weights @ polys.T
+    out = np.abs(g) ** 2 / (size * np.dot(window, window) * _PAD)
+    return u, out
+
+
+def estimator_of(spectrum: Spectrum) -> Estimator | None:
+    """The estimator of a spectrum from `psd` (or its band averages); None when unknown."""
+    from scipy import signal
+
+    if spectrum.nperseg is None or spectrum.n_segments is None or not spectrum.segment_length:
+        return None
+    try:
+        window = signal.get_window(spectrum.meta["window"], spectrum.nperseg)
+        overlap = float(spectrum.meta["overlap"])
+    except (KeyError, TypeError, ValueError):
+        return None
+    # the segment step as roadprofile.psd sets it
+    noverlap = min(int(round(overlap * spectrum.nperseg)), spectrum.nperseg - 1)
+    step = spectrum.nperseg - noverlap
+    detrend = spectrum.meta.get("detrend")
+    return Estimator(
+        window,
+        spectrum.n_segments,
+        step,
+        1.0 / spectrum.segment_length,
+        name=spectrum.meta["window"],
+        detrend=detrend,
+    )
+
+
+# -- the values fitted ------------------------------------------------------------------
+
+
+def _inside(n: np.ndarray, band: tuple[float, float]) -> np.ndarray:
+    return (n >= band[0] * (1 - 1e-12)) & (n <= band[1] * (1 + 1e-12))
+
+
+class BandMeans:
+    """The values fitted: means of the PSD estimates in each band of `band`.
+
+    A band mean of Gd(n0) (n/n0)^-w over estimates at n_i has the mean Gd(n0)
+    mean(r_i (n_i/n0)^-w), r_i the mean of the estimate at n_i over the power law there
+    (`Estimator.mean_ratio`: the window's leakage; 1 where the estimator is unknown or
+    the values are already band means). Each band value sits at the frequency where the
+    power law takes that mean: exact for an exact power law seen through the estimator.
+    Estimates whose mean leans on the road below ``model_band[0]`` are left out.
+    """
+
+    def __init__(
+        self,
+        spectrum: Spectrum,
+        band: tuple[float, float],
+        fraction: int | None,
+        estimator: Estimator | None = None,
+        model_band: tuple[float, float] | None = None,
+        w: float = W,
+    ):
+        inside = _inside(spectrum.n, band)
+        n, gd = spectrum.n[inside], spectrum.gd[inside]
+        self._estimator, self._model_band = None, model_band or band
+        self._cached: tuple[float, np.ndarray] | None = None  # w and the bin means
+        if spectrum.fraction is None:  # FFT-grid values, averaged in bands of `fraction`
+            index = np.floor(fraction * np.log2(n) + 0.5).astype(np.int64)
+            # a band whose centre lies outside `band` is a sliver at its edge: leave it out
+            inner = _inside(2.0 ** (index / fraction), band)
+            if estimator is not None:
+                means = estimator.mean_ratio(estimator.grid_index(n), w, self._model_band)
+                if means is not None:
+                    self._estimator = estimator
+                    inner &= means[1] <= _OUTSIDE_SHARE
+            n, gd, index = n[inner], gd[inner], index[inner]
+            _, group = np.unique(index, return_inverse=True)
+            bins = None
+        else:  # already band values: each is its own band
+            group = np.arange(n.size)
+            given = spectrum.bin_count
+            bins = np.ones(n.size) if given is None else np.asarray(given[inside], float)
+        count = np.bincount(group)
+        mean_gd = np.bincount(group, weights=gd) / count
+        keep = mean_gd[group] > 0  # a band without power has no logarithm
+        self._n = n[keep]
+        self._group = np.unique(group[keep], return_inverse=True)[1]
+        self._count = np.bincount(self._group)
+        self._bins = None if bins is None else bins[keep]
+        self.y = mean_gd[mean_gd > 0]
+
+    @property
+    def size(self) -> int:
+        return self.y.size
+
+    def _bin_means(self, w: float) -> np.ndarray:
+        """Mean estimate at each value's frequency per unit Gd(n0): r_i (n_i/n0)^-w."""
+        if self._cached is not None and self._cached[0] == w:
+            return self._cached[1]
+        law = (self._n / N0) ** (-w)
+        if self._estimator is not None:
+            k = self._estimator.grid_index(self._n)
+            law = law * self._estimator.mean_ratio(k, w, self._model_band)[0]
+        self._cached = (w, law)
+        return law
+
+    def log_model(self, w: float) -> np.ndarray:
+        """ln of each band's mean per unit Gd(n0), for waviness `w`."""
+        return np.log(np.bincount(self._group, weights=self._bin_means(w)) / self._count)
+
+    def x(self, w: float) -> np.ndarray:
+        """ln(n/n0) of each band value for waviness `w`: the model is Gd(n0) exp(-w x)."""
+        if w == 0:
+            return np.bincount(self._group, weights=np.log(self._n / N0)) / self._count
+        return -self.log_model(w) / w
+
+    def relative_covariance(self, w: float, estimator: Estimator) -> np.ndarray:
+        """cov(mean_b, mean_c) / (E mean_b E mean_c) of the band means on a power law.
+
+        For Welch values of a Gaussian road: 2/dof per value, and the correlation of values
+        ``l`` bins apart through the window's leakage (Percival & Walden, ch. 6).
+        """
+        corr2 = estimator.corr2
+        if self._bins is not None:  # band values: contiguous bins, bands independent
+            m = self._bins
+            pairs = np.clip(m[:, None] - np.arange(1, corr2.size), 0.0, None) @ corr2[1:]
+            return np.diag((2.0 / estimator.dof) * (m + 2.0 * pairs) / m**2)
+        mu = self._bin_means(w)
+        k = estimator.grid_index(self._n)
+        g = self._group
+        moments = np.zeros((self.size, self.size))
+        np.add.at(moments, (g, g), np.where(k == estimator.nyquist, 2.0, 1.0) * mu**2)
+        for lag in range(1, corr2.size):
+            j = np.searchsorted(k, k + lag)
+            i = np.flatnonzero(j < k.size)
+            i = i[k[j[i]] == k[i] + lag]
+            pair = corr2[lag] * mu[i] * mu[j[i]]
+            np.add.at(moments, (g[i], g[j[i]]), pair)
+            np.add.at(moments, (g[j[i]], g[i]), pair)
+        total = np.bincount(g, weights=mu)
+        return moments * (2.0 / estimator.dof) / np.outer(total, total)
+
+
+def raw_values(spectrum: Spectrum, band: tuple[float, float]):
+    """The FFT-grid values (n, gd) in `band` with a PSD above 0."""
+    keep = _inside(spectrum.n, band) & (spectrum.gd > 0)
+    return spectrum.n[keep], spectrum.gd[keep]
