@@ -151,15 +151,18 @@ def _private_uses(path: Path) -> list[str]:
     return found
 
 
-@pytest.mark.parametrize(
-    "path",
-    [*sorted((SRC / "smoothness").glob("*.py")), SRC / "iso8608.py"],
-    ids=lambda p: p.name,
-)
+# the smoothness package and the iso8608 package
+PACKAGE_MODULES = [
+    *sorted((SRC / "smoothness").glob("*.py")),
+    *sorted((SRC / "iso8608").glob("*.py")),
+]
+
+
+@pytest.mark.parametrize("path", PACKAGE_MODULES, ids=lambda p: f"{p.parent.name}/{p.name}")
 def test_no_module_uses_another_modules_private_names(path):
     assert _private_uses(path) == []
 
 
-@pytest.mark.parametrize("path", sorted((SRC / "smoothness").glob("*.py")), ids=lambda p: p.name)
-def test_smoothness_modules_stay_short(path):
+@pytest.mark.parametrize("path", PACKAGE_MODULES, ids=lambda p: f"{p.parent.name}/{p.name}")
+def test_package_modules_stay_short(path):
     assert len(path.read_text().splitlines()) <= 600
