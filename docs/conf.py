@@ -70,7 +70,9 @@ MATHJAX_STATIC = Path(_mathjax_offline.origin).parent / "static"
 mathjax_path = "mathjax/tex-chtml.js"
 
 # -- autodoc / numpydoc ---------------------------------------------------------------
-autodoc_default_options = {"members": False, "undoc-members": False}
+# members only where a page asks (automodule :members:); a default "members": False
+# would override that request
+autodoc_default_options = {"undoc-members": False}
 autodoc_member_order = "bysource"
 autodoc_typehints = "none"  # the NumPy docstrings state types and units
 # Off, and keep it off: preserving the source text of defaults makes autodoc set

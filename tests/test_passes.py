@@ -7,7 +7,8 @@ import pytest
 from scipy import interpolate, signal, stats
 
 import roadprofile as rp
-from roadprofile.passes import align, average, repeatability
+from roadprofile.passes import align, average
+from roadprofile.repeatability import repeatability
 from roadprofile.smoothness.iri import iri_filter
 
 DX = 0.25

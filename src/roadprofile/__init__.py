@@ -20,7 +20,7 @@ _EXPORTS = {
     "read_passes": "roadprofile.io",
     "align": "roadprofile.passes",
     "average": "roadprofile.passes",
-    "repeatability": "roadprofile.passes",
+    "repeatability": "roadprofile.repeatability",
     "detrend": "roadprofile.detrending",
     "describe": "roadprofile.stats",
     "histogram": "roadprofile.stats",

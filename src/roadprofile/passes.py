@@ -9,23 +9,22 @@ from __future__ import annotations
 
 import math
 import warnings
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
-from itertools import combinations
 
 import numpy as np
 
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 
-__all__ = ["align", "average", "repeatability"]
+__all__ = ["align", "average"]
 
 # A lag is only a candidate when the passes overlap over at least this fraction of the
 # shorter pass (and this many samples): a short overlap can correlate well by chance.
-_MIN_OVERLAP_FRACTION = 0.5
-_MIN_OVERLAP_SAMPLES = 8
+MIN_OVERLAP_FRACTION = 0.5
+MIN_OVERLAP_SAMPLES = 8
 # Grid arithmetic tolerance, as a fraction of a sample.
-_TOL = 1e-9
+SHIFT_TOL = 1e-9
 
 # The synchronisation band (Karamihas 2004: synchronise on filtered profiles, not on the
 # elevations, whose grade, long waves and drift dominate a plain correlation).
@@ -46,11 +45,11 @@ _WHOLE_SAMPLE_TOL = 1e-3
 _CLEARLY_BETTER = 0.5
 
 
-def _label(index: int, profile: Profile) -> str:
+def pass_label(index: int, profile: Profile) -> str:
     return f"pass {index} ({profile.name!r})" if profile.name else f"pass {index}"
 
 
-def _check_passes(passes: Sequence[Profile]) -> list[Profile]:
+def check_passes(passes: Sequence[Profile]) -> list[Profile]:
     try:
         passes = list(passes)
     except TypeError as exc:
@@ -66,14 +65,14 @@ def _check_passes(passes: Sequence[Profile]) -> list[Profile]:
     for i, p in enumerate(passes[1:], start=1):
         if not math.isclose(p.dx, ref.dx, rel_tol=1e-9):
             raise ProfileError(
-                f"passes: {_label(i, p)} has dx={p.dx:g} m but {_label(0, ref)} has "
+                f"passes: {pass_label(i, p)} has dx={p.dx:g} m but {pass_label(0, ref)} has "
                 f"dx={ref.dx:g} m; expected the same spacing (resample first: "
                 f"Profile.resample(dx))"
             )
     return passes
 
 
-def _check_max_shift(max_shift: float) -> float:
+def check_max_shift(max_shift: float) -> float:
     return positive(max_shift, "max_shift", "distance in metres")
 
 
@@ -164,8 +163,8 @@ def _coarse_lag(
     # overlap of the passes themselves (not of the cut series) decides a candidate
     count = np.minimum(ref.n, other.n + lags) - np.maximum(0, lags)
     shifts = ref.start - other.start + lags * ref.dx
-    min_count = max(_MIN_OVERLAP_SAMPLES, math.ceil(_MIN_OVERLAP_FRACTION * min(ref.n, other.n)))
-    window = np.abs(shifts) <= max_shift + _TOL * ref.dx
+    min_count = max(MIN_OVERLAP_SAMPLES, math.ceil(MIN_OVERLAP_FRACTION * min(ref.n, other.n)))
+    window = np.abs(shifts) <= max_shift + SHIFT_TOL * ref.dx
     enough = (count >= min_count) & np.isfinite(r)
     candidate = window & enough
     if not candidate.any():
@@ -212,7 +211,7 @@ def _refine(sync: _Sync, lag: int, bounds: tuple[float, float]) -> float:
     n = np.arange(a.size)
     # both intervals that sample n may fall in (n - lag - 1 and n - lag) must exist
     n = n[(n - lag - 1 >= 0) & (n - lag <= b.size - 2)]
-    if n.size < _MIN_OVERLAP_SAMPLES or hi <= lo:
+    if n.size < MIN_OVERLAP_SAMPLES or hi <= lo:
         return 0.0
     target = a[n] - a[n].mean()
     # coefficients of (t - j)^3 .. (t - j)^0 on interval j; row 3 holds the samples
@@ -242,7 +241,7 @@ def _refine(sync: _Sync, lag: int, bounds: tuple[float, float]) -> float:
     return float(found.x)
 
 
-def _find_shift(ref: Profile, other: Profile, max_shift: float, labels: tuple[str, str]) -> float:
+def find_shift(ref: Profile, other: Profile, max_shift: float, labels: tuple[str, str]) -> float:
     """Distance to add to `other`'s distances to bring it onto `ref` [m]."""
     sync = _sync_pair(ref, other)
     lag = _coarse_lag(ref, other, sync, max_shift, labels)
@@ -268,7 +267,7 @@ def _is_whole(position: float) -> bool:
     return abs(position - round(position)) < 1e-6
 
 
-def _on_grid(profile: Profile, ref: Profile, shift: float, step: str) -> Profile:
+def put_on_grid(profile: Profile, ref: Profile, shift: float, step: str) -> Profile:
     """`profile` moved by `shift` [m] onto `ref`'s grid, by a cubic spline between samples.
 
     The grid points are those within the moved profile's span; whole-sample moves keep
@@ -277,8 +276,8 @@ def _on_grid(profile: Profile, ref: Profile, shift: float, step: str) -> Profile
     from scipy.interpolate import CubicSpline
 
     position = _grid_position(profile, ref, shift)
-    i0 = math.ceil(position - _TOL)
-    i1 = math.floor(position + profile.n - 1 + _TOL)
+    i0 = math.ceil(position - SHIFT_TOL)
+    i1 = math.floor(position + profile.n - 1 + SHIFT_TOL)
     if _is_whole(position):
         first = i0 - round(position)
         elevation = profile.elevation[first : first + i1 - i0 + 1]
@@ -298,21 +297,21 @@ def _how(profile: Profile, ref: Profile, shift: float) -> str:
 
 def _align(passes: list[Profile], max_shift: float) -> list[Profile]:
     ref = passes[0]
-    ref_label = _label(0, ref)
+    ref_label = pass_label(0, ref)
     aligned = [
-        _on_grid(
+        put_on_grid(
             ref, ref, 0.0, step=f"aligned: reference of {len(passes)} passes (shift +0.0000 m)"
         )
     ]
     for i, p in enumerate(passes[1:], start=1):
-        shift = _find_shift(ref, p, max_shift, (ref_label, _label(i, p)))
+        shift = find_shift(ref, p, max_shift, (ref_label, pass_label(i, p)))
         how = _how(p, ref, shift)
         step = (
             f"aligned to {ref_label}: shift {shift:+.4f} m (synchronised on the passes "
             f"band-passed to {_band_text(ref.dx)} wavelengths: normalised cross-correlation "
             f"within ±{max_shift:g} m, correlation maximised to a fraction of a sample), {how}"
         )
-        aligned.append(_on_grid(p, ref, shift, step=step))
+        aligned.append(put_on_grid(p, ref, shift, step=step))
     return aligned
 
 
@@ -382,16 +381,16 @@ def align(passes: Sequence[Profile], *, max_shift: float = 2.0) -> list[Profile]
        synchronised by the offset that maximises the cross-correlation of their
        filtered profiles.
     """
-    passes = _check_passes(passes)
-    return _align(passes, _check_max_shift(max_shift))
+    passes = check_passes(passes)
+    return _align(passes, check_max_shift(max_shift))
 
 
-def _overlap(profiles: list[Profile], labels: list[str]) -> list[np.ndarray]:
+def common_overlap(profiles: list[Profile], labels: list[str]) -> list[np.ndarray]:
     """The elevations of profiles on one grid over their common distances."""
     dx = profiles[0].dx
     lo = max(p.start for p in profiles)
     hi = min(p.end for p in profiles)
-    count = math.floor((hi - lo) / dx + _TOL) + 1
+    count = math.floor((hi - lo) / dx + SHIFT_TOL) + 1
     if count < 2:
         spans = ", ".join(
             f"{lab} {p.start:g}-{p.end:g} m" for lab, p in zip(labels, profiles, strict=True)
@@ -401,11 +400,11 @@ def _overlap(profiles: list[Profile], labels: list[str]) -> list[np.ndarray]:
     return [p.elevation[i : i + count] for p, i in zip(profiles, starts, strict=True)]
 
 
-def _check_aligned(aligned, passes: list[Profile]) -> list[Profile] | None:
+def check_aligned(aligned, passes: list[Profile]) -> list[Profile] | None:
     """`aligned` (`align` of `passes`, reused) checked against `passes`; None stays None."""
     if aligned is None:
         return None
-    aligned = _check_passes(aligned)
+    aligned = check_passes(aligned)
     if len(aligned) != len(passes) or any("shift_m" not in p.meta for p in aligned):
         raise ProfileError(
             f"aligned: expected align(passes) of the {len(passes)} passes (each with "
@@ -454,10 +453,10 @@ def average(
     .. [1] The source paper (``seed/000_086f5f0df302ac7e``), section 3: the Walking
        Profiler section measured three times, "the final result is the average".
     """
-    passes = _check_passes(passes)
-    max_shift = _check_max_shift(max_shift)
-    labels = [_label(i, p) for i, p in enumerate(passes)]
-    on_grid = _check_aligned(aligned, passes)  # aligned by the caller, or None
+    passes = check_passes(passes)
+    max_shift = check_max_shift(max_shift)
+    labels = [pass_label(i, p) for i, p in enumerate(passes)]
+    on_grid = check_aligned(aligned, passes)  # aligned by the caller, or None
     if on_grid is not None and not align:
         raise ProfileError("aligned: given with align=False; expected align=True (the default)")
     if on_grid is None and align:
@@ -465,7 +464,7 @@ def average(
     elif on_grid is None:
         ref = passes[0]
         on_grid = [
-            _on_grid(
+            put_on_grid(
                 p,
                 ref,
                 0.0,
@@ -473,7 +472,7 @@ def average(
             )
             for p in passes
         ]
-    stacked = np.vstack(_overlap(on_grid, labels))
+    stacked = np.vstack(common_overlap(on_grid, labels))
     shifts = tuple(float(p.meta["shift_m"]) for p in on_grid)
     start = max(p.start for p in on_grid)
     summary = ", ".join(f"{lab} shift {s:+.4f} m" for lab, s in zip(labels, shifts, strict=True))
@@ -491,243 +490,3 @@ def average(
     return Profile(
         stacked.mean(axis=0), on_grid[0].dx, start, "average", meta, history=(*history, step)
     )
-
-
-def _detrended_pearson(a: np.ndarray, b: np.ndarray) -> float:
-    from scipy import signal
-
-    return float(
-        np.corrcoef(signal.detrend(a, type="linear"), signal.detrend(b, type="linear"))[0, 1]
-    )
-
-
-def _detrended_rms_difference(a: np.ndarray, b: np.ndarray) -> float:
-    from scipy import signal
-
-    diff = signal.detrend(a, type="linear") - signal.detrend(b, type="linear")
-    return float(np.sqrt(np.mean(diff**2)))
-
-
-# Column of `repeatability` -> metric of the two aligned overlaps (elevations [m], one grid).
-_PAIR_METRICS: dict[str, Callable[[np.ndarray, np.ndarray], float]] = {
-    "correlation": _detrended_pearson,
-    "rms_difference_m": _detrended_rms_difference,
-}
-
-
-@dataclass(frozen=True)
-class _Pair:
-    """Two aligned passes over their common overlap, as `repeatability` compares them."""
-
-    za: np.ndarray  # pass i's elevations [m] over the overlap
-    zb: np.ndarray  # pass j's elevations [m] on the same grid
-    dx: float  # [m]
-    shift: float  # [m] added to pass j's distances to bring it onto pass i
-    max_shift: float  # [m] the search range, either way
-    labels: tuple[str, str]
-
-
-def _lag_window(pair: _Pair, size: int) -> np.ndarray:
-    """Whole-sample lags on the aligned grid whose total shift stays within ±max_shift."""
-    lo = math.ceil((-pair.max_shift - pair.shift) / pair.dx - _TOL)
-    hi = math.floor((pair.max_shift - pair.shift) / pair.dx + _TOL)
-    lags = np.arange(lo, hi + 1)
-    # the same overlap rule as the alignment: a short overlap can correlate well by chance
-    min_count = max(_MIN_OVERLAP_SAMPLES, math.ceil(_MIN_OVERLAP_FRACTION * size))
-    return lags[size - np.abs(lags) >= min_count]
-
-
-def _karamihas_correlation(p: np.ndarray, q: np.ndarray) -> float:
-    """Karamihas' cross-correlation of two filtered profiles on one grid, at zero lag.
-
-    ``rho = sum(p q) / max(sum(p^2), sum(q^2))``: the correlation coefficient
-    ``sum(p q) / sqrt(sum(p^2) sum(q^2))`` times the ratio of the smaller to the larger
-    RMS (standard deviation, for these zero-mean signals), so a difference in amplitude
-    lowers it as a difference in shape does. 1 only for identical profiles; a copy scaled
-    by k scores ``min(k, 1/k)``.
-
-    Parameters
-    ----------
-    p, q : ndarray
-        Filtered profiles of the same length (here the IRI filter output [m/m]). They are
-        taken as zero-mean, as a band-pass output is: their plain sums of squares and
-        products stand for the variances and the covariance.
-
-    Returns
-    -------
-    float
-        rho in [-1, 1]; NaN if both are all zeros.
-
-    References
-    ----------
-    .. [1] Karamihas, S. M. (2004). Development of cross correlation for objective
-       comparison of profiles. Int. J. Vehicle Design 36(2/3), 173-193.
-    """
-    larger = max(float(np.dot(p, p)), float(np.dot(q, q)))
-    return float(np.dot(p, q)) / larger if larger > 0 else math.nan
-
-
-def _best_lag(p: np.ndarray, q: np.ndarray, pair: _Pair) -> tuple[int, float]:
-    """The lag (``p[n + lag]`` against ``q[n]``, equal lengths) within the window that
-    maximises Karamihas' correlation over the overlap, and that correlation."""
-    n = p.size
-    best_lag, best = 0, -math.inf
-    for lag in _lag_window(pair, n):
-        if lag >= 0:
-            rho = _karamihas_correlation(p[lag:], q[: n - lag])
-        else:
-            rho = _karamihas_correlation(p[: n + lag], q[-lag:])
-        if rho > best:  # NaN (no content at this lag) never wins
-            best_lag, best = int(lag), rho
-    if best == -math.inf:
-        raise ProfileError(
-            f"passes: {pair.labels[0]} and {pair.labels[1]}: no lag within max_shift="
-            f"±{pair.max_shift:g} m has an overlap of at least half their {n} IRI-filtered "
-            "samples with content in the IRI waveband; expected longer, rough profiles"
-        )
-    return best_lag, best
-
-
-_IRI_COLUMNS = ("iri_correlation", "iri_shift_m", "iri_i_m_per_km", "iri_j_m_per_km")
-
-
-def _iri_comparison(pair: _Pair) -> dict[str, float]:
-    """ProVAL's IRI-filtered cross-correlation of the pair, the lag it finds and both IRIs."""
-    # imported here: roughness imports pandas, which `align` and `average` do not need
-    from roadprofile.smoothness.iri import iri_filter
-
-    try:
-        p = iri_filter(Profile(pair.za, pair.dx)).elevation
-        q = iri_filter(Profile(pair.zb, pair.dx)).elevation
-    except ProfileError as exc:
-        warnings.warn(
-            f"passes: {pair.labels[0]} and {pair.labels[1]} overlap over only "
-            f"{(pair.za.size - 1) * pair.dx:g} m ({exc}); {', '.join(_IRI_COLUMNS)} are NaN "
-            "for this pair",
-            RuntimeWarning,
-            stacklevel=3,
-        )
-        return dict.fromkeys(_IRI_COLUMNS, math.nan)
-    lag, rho = _best_lag(p, q, pair)
-    return {
-        "iri_correlation": rho,
-        "iri_shift_m": pair.shift + lag * pair.dx,
-        "iri_i_m_per_km": 1000.0 * float(np.mean(np.abs(p))),
-        "iri_j_m_per_km": 1000.0 * float(np.mean(np.abs(q))),
-    }
-
-
-# Comparisons that need the grid and give several columns: name -> columns of the pair.
-_PAIR_COMPARISONS: dict[str, Callable[[_Pair], dict[str, float]]] = {
-    "iri_cross_correlation": _iri_comparison,
-}
-
-
-def repeatability(
-    passes: Sequence[Profile],
-    *,
-    max_shift: float = 2.0,
-    aligned: Sequence[Profile] | None = None,
-):
-    """How well each pair of passes agrees once aligned, in elevation and over the IRI band.
-
-    Parameters
-    ----------
-    passes : sequence of Profile
-        Two or more passes over one section, with the same spacing `dx`.
-    max_shift : float, default 2.0
-        Largest shift searched [m], either way (both for ``shift_m`` and for the
-        IRI-filtered profiles).
-    aligned : sequence of Profile, optional
-        ``align(passes, max_shift=max_shift)``, when the caller has it already: the pairs
-        with the first pass take their shift from it instead of searching again (the same
-        result, bit for bit).
-
-    Returns
-    -------
-    pandas.DataFrame
-        A row per pair ``i < j``:
-
-        - ``pass_i``, ``pass_j`` (indices), ``name_i``, ``name_j``;
-        - ``shift_m``: added to pass j's distances to bring it onto pass i, as in `align`;
-        - ``overlap_m``: length of the common part [m];
-        - ``correlation``: Pearson correlation of the linearly detrended overlaps (pass j
-          moved onto pass i's grid by its cubic spline, as `align` does);
-        - ``rms_difference_m``: RMS of the difference of the detrended overlaps [m];
-        - ``iri_correlation``: Karamihas' cross-correlation of the IRI-filtered overlaps,
-          the largest over the lags searched (ProVAL's "cross correlation"; see Notes);
-        - ``iri_shift_m``: the shift [m] (same sign as ``shift_m``) at which it peaks;
-        - ``iri_i_m_per_km``, ``iri_j_m_per_km``: the IRI [m/km] of each pass over the
-          overlap (the same road for both).
-
-    Raises
-    ------
-    ProfileError
-        As `align`.
-
-    Warns
-    -----
-    RuntimeWarning
-        For a pair whose overlap is shorter than the 11 m the IRI needs: its four IRI
-        columns are NaN, its elevation columns are still computed.
-
-    Notes
-    -----
-    The IRI-filtered comparison (Karamihas 2004, as ProVAL and AASHTO R 56 use it): pass j
-    is put on pass i's grid with ``shift_m`` (found as `align` finds it), both overlaps are
-    run through the IRI filter (`roadprofile.smoothness.iri.iri_filter`: the Golden Car at
-    80 km/h on the slope over the 250 mm base; output the suspension rate Z1 - Z3, which
-    weighs each wavelength as the IRI does), and their agreement is rated by
-
-        rho = sum(p q) / max(sum(p^2), sum(q^2)),
-
-    the correlation coefficient times the ratio of the smaller to the larger standard
-    deviation: unlike Pearson's coefficient it penalises a difference in amplitude (a
-    copy scaled by 1.2 scores 1 / 1.2) as well as in shape, and it is 1 only for
-    identical filtered profiles. It is maximised over whole-sample lags, on the aligned
-    grid, whose total shift stays within ``±max_shift``, each lag over its own overlap
-    (at least half the common part). Both overlaps are filtered from the same road
-    position, so identical passes share the filter's initial state and score exactly 1.
-
-    AASHTO R 56 (via ProVAL) asks for a score of at least 0.92 between repeated runs of
-    one profiler (repeatability) and 0.90 against a reference profiler (accuracy).
-
-    References
-    ----------
-    .. [1] Karamihas, S. M. (2004). Development of cross correlation for objective
-       comparison of profiles. Int. J. Vehicle Design 36(2/3), 173-193: synchronised
-       repeat runs and their IRI-filtered cross-correlation.
-    .. [2] Karamihas, S. M., Gillespie, T. D. (2002). Development of Cross Correlation for
-       Objective Comparison of Profiles. UMTRI, report for FHWA Western Federal Lands.
-    .. [3] AASHTO R 56, Standard Practice for Certification of Inertial Profiling Systems
-       (cross-correlation of the IRI-filtered profiles in ProVAL, thresholds above).
-    """
-    import pandas as pd
-
-    passes = _check_passes(passes)
-    max_shift = _check_max_shift(max_shift)
-    aligned = _check_aligned(aligned, passes)
-    rows = []
-    for i, j in combinations(range(len(passes)), 2):
-        a, b = passes[i], passes[j]
-        labels = (_label(i, a), _label(j, b))
-        if i == 0 and aligned is not None:  # pass j as `align` put it on pass 0's grid
-            shift, b_on_a = float(aligned[j].meta["shift_m"]), aligned[j]
-        else:
-            shift = _find_shift(a, b, max_shift, labels)
-            b_on_a = _on_grid(b, a, shift, step=f"aligned to {labels[0]}")
-        za, zb = _overlap([a, b_on_a], list(labels))
-        row = {
-            "pass_i": i,
-            "pass_j": j,
-            "name_i": a.name,
-            "name_j": b.name,
-            "shift_m": shift,
-            "overlap_m": (za.size - 1) * a.dx,
-        }
-        row.update({column: metric(za, zb) for column, metric in _PAIR_METRICS.items()})
-        pair = _Pair(za, zb, a.dx, shift, max_shift, labels)
-        for compare in _PAIR_COMPARISONS.values():
-            row.update(compare(pair))
-        rows.append(row)
-    return pd.DataFrame(rows)

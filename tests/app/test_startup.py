@@ -137,6 +137,7 @@ def test_library_modules_import_scipy_only_when_a_function_needs_it():
         "roadprofile.spectrum",
         "roadprofile.iso8608",
         "roadprofile.passes",
+        "roadprofile.repeatability",
         "roadprofile.detrending",
         "roadprofile.synthesis.gaussian",
         "roadprofile.synthesis.tracks",

@@ -193,15 +193,15 @@ def expected_iri(
     The IRI scales as sqrt(Gd(n0)) at a given w, which `gd_from_iri` inverts. The mean of a
     finite road's IRI scatters about this value (for 1 km made by `roadprofile.synthesize`,
     whose harmonics have exact amplitudes, by about 0.6 %); non-Gaussian roads (heavy
-    tails, events) have a lower mean |Z1 - Z3| for the same RMS.
+    tails, events) have a lower mean ``|Z1 - Z3|`` for the same RMS.
 
     References
     ----------
     .. [1] ASTM E1926-08 (the IRI: the Golden Car at 80 km/h, the 250 mm average).
     .. [2] ISO 8608:2016 (Gd(n) = Gd(n0) (n/n0)^-w).
     .. [3] Papoulis, A., Pillai, S. U. (2002). Probability, Random Variables and Stochastic
-       Processes, 4th ed., McGraw-Hill: the output spectrum |H|^2 S of a linear system, and
-       E|X| = sqrt(2/pi) sigma for a zero-mean Gaussian X.
+       Processes, 4th ed., McGraw-Hill: the output spectrum ``|H|^2 S`` of a linear system,
+       and ``E|X| = sqrt(2/pi) sigma`` for a zero-mean Gaussian X.
     .. [4] Sayers, M. W. (1995). On the calculation of International Roughness Index from
        longitudinal road profile. Transportation Research Record 1501.
     """

@@ -15,8 +15,8 @@ import numpy as np
 import pandas as pd
 
 from roadprofile.checks import positive
-from roadprofile.passes import repeatability
 from roadprofile.profile import Profile, ProfileError
+from roadprofile.repeatability import repeatability
 from roadprofile.smoothness.iri import iri
 from roadprofile.smoothness.quartercar import INIT_LENGTH_M
 
