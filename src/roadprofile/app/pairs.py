@@ -1,4 +1,9 @@
-"""Two wheel paths' analyses together: MRI and HRI (ASTM E1926) and the two-track ride."""
+"""Two wheel paths together: `TwoTrack`, the one type of a pair's results, and `pair_of`.
+
+The MRI and HRI (ASTM E1926) of two wheel paths, with what each command adds: the IRI of
+each road and the two-track ride (`analyze`), the Ride Number of the two (`smoothness`),
+the share of filled dropouts (`iri`, `smoothness`).
+"""
 
 from __future__ import annotations
 
@@ -16,7 +21,7 @@ __all__ = ["TwoTrack", "pair_of"]
 
 @dataclasses.dataclass(frozen=True, eq=False)
 class TwoTrack(Mapping):
-    """The two wheel paths of a run: their IRI, MRI and HRI, and the two-track ride.
+    """The two wheel paths of a run: MRI and HRI, and what a command adds to them.
 
     Read by attribute (``pair.mri``) or, as the dict it replaces, by key (``pair["mri"]``).
 
@@ -24,12 +29,18 @@ class TwoTrack(Mapping):
     ----------
     left, right : str
         The track names of the left and right wheel paths.
-    iri : mapping of str to float or None
-        The IRI [m/km] of each path's road, by track name (None: too short).
     mri, hri : float
         MRI (mean of the two paths' IRI) and HRI (IRI of their average) [m/km], overall.
-    segments : pandas.DataFrame
-        ``mri_m_per_km``, ``hri_m_per_km`` on an IntervalIndex ``distance_m``.
+    segments : pandas.DataFrame or None
+        ``mri_m_per_km``, ``hri_m_per_km`` (and, where computed, ``ride_number``,
+        ``filled_fraction``) on an IntervalIndex ``distance_m``; None without segments.
+    iri : mapping of str to float or None
+        The IRI [m/km] of each path's road, by track name (None: too short); empty where
+        the command reports the tracks apart.
+    ride_number : float or None
+        The Ride Number of the two paths (ASTM E1489), where computed.
+    filled_fraction : float or None
+        The share of the pair's length resting on filled dropouts of either path.
     sweep : pandas.DataFrame or None
         The two rides as one two-track `vehicle.sweep` table (indexed by ``track`` "left",
         "right" and ``speed_kmh``), or None unless both analyses rode at the same speeds.
@@ -37,11 +48,13 @@ class TwoTrack(Mapping):
 
     left: str
     right: str
-    iri: Mapping[str, float | None]
     mri: float
     hri: float
-    segments: pd.DataFrame
-    sweep: pd.DataFrame | None
+    segments: pd.DataFrame | None
+    iri: Mapping[str, float | None] = dataclasses.field(default_factory=dict)
+    ride_number: float | None = None
+    filled_fraction: float | None = None
+    sweep: pd.DataFrame | None = None
 
     def __getitem__(self, key: str):
         if key not in self._keys():

@@ -12,6 +12,7 @@ import warnings
 from collections.abc import Callable, Iterable, Mapping
 from typing import TYPE_CHECKING
 
+from roadprofile.app.pairs import TwoTrack
 from roadprofile.profile import Profile
 from roadprofile.smoothness import one_run_per_road
 
@@ -24,7 +25,6 @@ if TYPE_CHECKING:
 __all__ = [
     "Classification",
     "FileRoughness",
-    "PairRoughness",
     "Roughness",
     "TrackFit",
     "TrackRoughness",
@@ -58,29 +58,13 @@ class TrackRoughness:
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
-class PairRoughness:
-    """MRI and HRI of two wheel paths (ASTM E1926), overall and per interval.
-
-    ``filled_fraction`` is the share resting on dropouts filled in either path; ``segments``
-    (with a segment length) has ``mri_m_per_km``, ``hri_m_per_km``, ``filled_fraction``.
-    """
-
-    left: str
-    right: str
-    mri_m_per_km: float
-    hri_m_per_km: float
-    filled_fraction: float
-    segments: pd.DataFrame | None
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
 class FileRoughness:
     """The tracks of one file and, for two wheel paths, their pair."""
 
     label: str
     source: str
     tracks: tuple[TrackRoughness, ...]
-    pair: PairRoughness | None
+    pair: TwoTrack | None
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -147,11 +131,11 @@ def _pair(names, tracks: Mapping[str, Profile], speed_kmh: float, segment_length
             },
             index=mri_s.index,
         )
-    return PairRoughness(
+    return TwoTrack(
         left=names[0],
         right=names[1],
-        mri_m_per_km=float(mri),
-        hri_m_per_km=float(hri),
+        mri=float(mri),
+        hri=float(hri),
         filled_fraction=filled_length(either, left.start, left.end) / left.length,
         segments=segments,
     )

@@ -10,15 +10,22 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Mapping
-from typing import Any
+from typing import TYPE_CHECKING, TypedDict
 
+from roadprofile.app.pairs import TwoTrack
 from roadprofile.profile import Profile
 from roadprofile.smoothness import one_run_per_road
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+    from roadprofile.smoothness.profilograph import ProfileIndex
 
 __all__ = [
     "DEFAULT_SEGMENT_M",
     "DEFAULT_THRESHOLD",
     "Smoothness",
+    "SmoothnessSettings",
     "TrackSmoothness",
     "smoothness",
 ]
@@ -58,9 +65,18 @@ class TrackSmoothness:
     profile: Profile
     iri: float
     ride_number: float
-    segments: Any
-    profile_index: Any
-    localized: Any
+    segments: pd.DataFrame
+    profile_index: ProfileIndex
+    localized: pd.DataFrame
+
+
+class SmoothnessSettings(TypedDict):
+    """What a smoothness ran with: lengths [m] and the threshold as given (with its unit)."""
+
+    segment_length_m: float
+    base_length_m: float
+    threshold: str | list
+    blanking_band_m: float
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -70,17 +86,19 @@ class Smoothness:
     Attributes
     ----------
     tracks : dict of str to TrackSmoothness
-    pair : dict or None
-        ``left``, ``right`` (channel names), ``mri``, ``hri`` [m/km], ``ride_number`` (of
-        the two paths, ASTM E1489), ``segments`` (DataFrame: ``mri_m_per_km``,
-        ``hri_m_per_km``, ``ride_number`` per segment).
-    settings : dict
+    pair : TwoTrack or None
+        For two wheel paths: ``mri``, ``hri`` [m/km], ``ride_number`` (of the two paths,
+        ASTM E1489), ``filled_fraction`` and ``segments`` (``mri_m_per_km``,
+        ``hri_m_per_km``, ``ride_number``, ``filled_fraction`` per segment).
+    settings : SmoothnessSettings
         ``segment_length_m``, ``base_length_m``, ``threshold`` (as given), ``blanking_band_m``.
     """
 
     tracks: Mapping[str, TrackSmoothness]
-    pair: Mapping[str, Any] | None
-    settings: Mapping[str, Any]
+    pair: TwoTrack | None
+    settings: SmoothnessSettings
+
+
 
 
 @one_run_per_road
@@ -90,7 +108,7 @@ def smoothness(
     pair: tuple[str, str] | None = None,
     segment_length: float = DEFAULT_SEGMENT_M,
     base_length: float = 7.62,
-    threshold: Any = DEFAULT_THRESHOLD,
+    threshold: str | tuple[float, str] = DEFAULT_THRESHOLD,
     blanking_band: float | None = None,
 ) -> Smoothness:
     """The ride statistics of each track of a file, and of its two wheel paths.
@@ -151,14 +169,14 @@ def smoothness(
         left, right = tracks[pair[0]], tracks[pair[1]]
         per = {"segment_length": min(float(segment_length), left.length, right.length)}
         mri = rp.mri(left, right, **per)
-        pair_result = {
-            "left": pair[0],
-            "right": pair[1],
-            "mri": float(rp.mri(left, right)),
-            "hri": float(rp.hri(left, right)),
-            "ride_number": float(rp.ride_number(left, right=right)),
-            "filled_fraction": _pair_filled(merged(left, right), left),
-            "segments": pd.DataFrame(
+        pair_result = TwoTrack(
+            left=pair[0],
+            right=pair[1],
+            mri=float(rp.mri(left, right)),
+            hri=float(rp.hri(left, right)),
+            ride_number=float(rp.ride_number(left, right=right)),
+            filled_fraction=_pair_filled(merged(left, right), left),
+            segments=pd.DataFrame(
                 {
                     "mri_m_per_km": mri,
                     "hri_m_per_km": rp.hri(left, right, **per).reindex(mri.index),
@@ -166,7 +184,7 @@ def smoothness(
                     "filled_fraction": filled_fraction(merged(left, right), mri.index),
                 }
             ),
-        }
+        )
     settings = {
         "segment_length_m": float(segment_length),
         "base_length_m": float(base_length),

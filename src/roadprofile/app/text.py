@@ -155,8 +155,8 @@ def iri_lines(entry, system: str = "si", *, rated: bool = True) -> list[str]:
             lines += _interval_lines(units.interval_rows(track.segments, system), [key])
     pair = entry.pair
     if pair:
-        mri, mri_value = units.quantity("mri_m_per_km", pair.mri_m_per_km, system)
-        hri, hri_value = units.quantity("hri_m_per_km", pair.hri_m_per_km, system)
+        mri, mri_value = units.quantity("mri_m_per_km", pair.mri, system)
+        hri, hri_value = units.quantity("hri_m_per_km", pair.hri, system)
         unit = units.unit_text(mri)
         lines.append(
             f"{entry.label} {pair.left}/{pair.right}: MRI {mri_value:.3f} {unit}, "

@@ -72,8 +72,8 @@ def iri_document(result, *, units: str = "si") -> dict:
                 else pair_object(
                     pair.left,
                     pair.right,
-                    pair.mri_m_per_km,
-                    pair.hri_m_per_km,
+                    pair.mri,
+                    pair.hri,
                     pair.segments,
                     units,
                     filled_fraction=pair.filled_fraction,
