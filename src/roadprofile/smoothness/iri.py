@@ -126,15 +126,7 @@ def iri_filter(profile: Profile, *, speed_kmh: float = 80.0) -> Profile:
     .. [2] ASTM E1926-08 (the quarter car and its initialisation).
     """
     out, k = quartercar.run(profile, speed_kmh=speed_kmh)
-    return profile.derive(
-        out,
-        start=profile.start + 0.5 * (k + 1) * profile.dx,
-        step=(
-            f"IRI filter (ASTM E1926 Golden Car at {float(speed_kmh):g} km/h, slope over "
-            f"{k} sample(s) = {k * profile.dx:g} m base): Z1 - Z3 in m/m"
-        ),
-        meta={"quantity": "iri_filtered_slope", "unit": "m/m", "speed_kmh": float(speed_kmh)},
-    )
+    return filtered_slope(profile, out, k, speed_kmh, "IRI", "ASTM E1926 Golden Car")
 
 
 def hri(left: Profile, right: Profile, **kwargs):
@@ -176,10 +168,8 @@ def mri(left: Profile, right: Profile, **kwargs):
 
     Parameters
     ----------
-    left, right : Profile
-        The two wheel paths [m], same `dx`, grids aligned; only their overlap is used.
-    **kwargs
-        `segment_length`, `speed_kmh`, as for `iri`.
+    left, right, **kwargs
+        As for `hri`.
 
     Returns
     -------
@@ -196,6 +186,24 @@ def mri(left: Profile, right: Profile, **kwargs):
 
 def _named(value, name: str):
     return value.rename(name) if isinstance(value, pd.Series) else value
+
+
+def filtered_slope(profile: Profile, out: np.ndarray, k: int, speed_kmh, index: str, car: str):
+    """`out`, a quarter car's Z1 - Z3 [m/m] over `profile` (slope base of `k` samples), as a
+    Profile: the IRI filter's and the RN filter's output, named after `index` and `car`."""
+    return profile.derive(
+        out,
+        start=profile.start + 0.5 * (k + 1) * profile.dx,
+        step=(
+            f"{index} filter ({car} at {float(speed_kmh):g} km/h, slope over "
+            f"{k} sample(s) = {k * profile.dx:g} m base): Z1 - Z3 in m/m"
+        ),
+        meta={
+            "quantity": f"{index.lower()}filtered_slope",
+            "unit": "m/m",
+            "speed_kmh": float(speed_kmh),
+        },
+    )
 
 
 # -- overall and per segment from one run ----------------------------------------------------
@@ -288,12 +296,8 @@ def hri_summary(left: Profile, right: Profile, *, segment_length: float, **kwarg
 
     Parameters
     ----------
-    left, right : Profile
-        The two wheel paths [m], same `dx`, grids aligned; only their overlap is used.
-    segment_length : float
-        Report length [m], as for `iri`.
-    **kwargs
-        `speed_kmh`, as for `iri`.
+    left, right, segment_length, **kwargs
+        As for `mri_summary`.
 
     Returns
     -------

@@ -15,6 +15,7 @@ import pandas as pd
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness import quartercar
+from roadprofile.smoothness.iri import filtered_slope
 from roadprofile.unitsystem import check_units, convert
 
 __all__ = ["RN_CAR", "RN_COEFFICIENT", "ride_number", "rn_filter"]
@@ -61,10 +62,8 @@ def rn_filter(
 
     Parameters
     ----------
-    profile : Profile
-        One wheel path, elevations [m], at least 11 m long.
-    speed_kmh : float, default 80.0
-        Simulated speed [km/h].
+    profile, speed_kmh
+        As for `roadprofile.smoothness.iri.iri_filter`.
     car : mapping, optional
         Overrides of `RN_CAR` (``k1``, ``k2`` [1/s^2], ``c`` [1/s], ``mu``).
     base_length : float, default 0.25
@@ -77,15 +76,7 @@ def rn_filter(
         state at the end of slope interval i, at ``start + (i + (k + 1) / 2) * dx``.
     """
     out, k = _run(profile, speed_kmh=speed_kmh, car=car, base_length=base_length)
-    return profile.derive(
-        out,
-        start=profile.start + 0.5 * (k + 1) * profile.dx,
-        step=(
-            f"RN filter (ASTM E1489 quarter car at {float(speed_kmh):g} km/h, slope over "
-            f"{k} sample(s) = {k * profile.dx:g} m base): Z1 - Z3 in m/m"
-        ),
-        meta={"quantity": "rn_filtered_slope", "unit": "m/m", "speed_kmh": float(speed_kmh)},
-    )
+    return filtered_slope(profile, out, k, speed_kmh, "RN", "ASTM E1489 quarter car")
 
 
 # -- public --------------------------------------------------------------------------------
