@@ -4,10 +4,7 @@ The public names are re-exported here. They load on first use (PEP 562), so
 ``import roadprofile`` stays fast and never imports matplotlib or statsmodels.
 """
 
-import sys as _sys
-import types as _types
-from importlib import import_module
-
+from roadprofile._lazy import lazy_package as _lazy_package
 from roadprofile.profile import Profile, ProfileError
 
 __version__ = "0.1.0"
@@ -53,38 +50,4 @@ _SUBMODULES = {
 __all__ = ["Profile", "ProfileError", *_EXPORTS, *_SUBMODULES]
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        value = getattr(import_module(_EXPORTS[name]), name)
-    elif name in _SUBMODULES:
-        value = import_module(_SUBMODULES[name])
-    else:
-        raise AttributeError(f"module 'roadprofile' has no attribute {name!r}")
-    globals()[name] = value
-    return value
-
-
-def __dir__():
-    return sorted(set(globals()) | set(__all__))
-
-
-class _Package(_types.ModuleType):
-    """The package module: importing a subpackage never binds it over a function.
-
-    The import system sets ``roadprofile.survey`` (the subpackage) on the package when
-    ``roadprofile.survey`` is first imported, whoever imports it; the function
-    `roadprofile.survey` would then be shadowed. This refuses that binding, and the name
-    resolves to the function through `__getattr__` (as `vehicle` does for its own).
-    """
-
-    def __setattr__(self, name, value):
-        if (
-            isinstance(value, _types.ModuleType)
-            and name in _EXPORTS
-            and value.__name__ == f"{__name__}.{name}"
-        ):
-            return
-        super().__setattr__(name, value)
-
-
-_sys.modules[__name__].__class__ = _Package
+_lazy_package(__name__, _EXPORTS, _SUBMODULES)
