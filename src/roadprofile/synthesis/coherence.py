@@ -109,10 +109,8 @@ def ammon(
 
     Parameters
     ----------
-    n : array_like
-        Spatial frequency [cycles/m].
-    track_width : float
-        Distance B between the tracks [m].
+    n, track_width
+        As for `isotropic`: spatial frequency [cycles/m], distance B between the tracks [m].
     surface : str
         A key of `AMMON_SURFACES`, for the constants not given.
     omega_p, p, w, a : float, optional
