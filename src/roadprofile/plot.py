@@ -77,16 +77,34 @@ def _label_elevation_axes(ax, units: str) -> None:
     ax.grid(True, alpha=0.3)
 
 
-def _legend_above(ax, entries: int) -> None:
-    # above the axes: a profile fills its axes, so any legend inside hides part of it
+def legend_above(ax, entries: int, columns: int = 5) -> None:
+    """The legend above `ax`, in up to `columns` columns: a profile or a time history fills
+    its axes, so any legend inside hides part of it (shared with `vehicle.plot`)."""
     ax.legend(
         loc="lower left",
         bbox_to_anchor=(0.0, 1.0),
-        ncols=min(entries, 5),
+        ncols=min(entries, columns),
         fontsize="small",
         frameon=False,
         borderaxespad=0.2,
     )
+
+
+# a note in a rounded white box at the top left inside the axes
+_CORNER_NOTE = {
+    "xy": (0.02, 0.97),
+    "xycoords": "axes fraction",
+    "va": "top",
+    "ha": "left",
+    "fontsize": "small",
+    "bbox": {"boxstyle": "round", "facecolor": "white", "alpha": 0.85, "edgecolor": "0.7"},
+}
+
+
+def corner_note(ax, text: str, **kwargs: Any) -> None:
+    """`text` in a rounded white box at the top left inside `ax`; `kwargs` go to
+    ``ax.annotate`` (shared with `vehicle.plot`)."""
+    ax.annotate(text, **_CORNER_NOTE, **kwargs)
 
 
 # -- profiles --------------------------------------------------------------------------------
@@ -127,7 +145,7 @@ def profile(
         ax.plot(item.distance, item.elevation * scale, label=text, **kw)
     _label_elevation_axes(ax, units)
     if len(items) > 1 or label is not None:
-        _legend_above(ax, len(items))
+        legend_above(ax, len(items))
     return ax
 
 
@@ -188,7 +206,7 @@ def passes(
             label=mean.name or "average",
         )
     _label_elevation_axes(ax, units)
-    _legend_above(ax, len(items) + (average is not None))
+    legend_above(ax, len(items) + (average is not None))
     return ax
 
 
@@ -260,15 +278,7 @@ def histogram(
         ax.plot(x, norm.pdf(x, mean, std), color="#d62728", linewidth=1.8, label="normal")
     ax.set_xlabel(f"elevation [{unit}]")
     ax.set_ylabel(f"probability density [1/{unit}]")
-    ax.annotate(
-        _stats_text(stats, scale, unit),
-        xy=(0.02, 0.97),
-        xycoords="axes fraction",
-        va="top",
-        ha="left",
-        fontsize="small",
-        bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.85, "edgecolor": "0.7"},
-    )
+    corner_note(ax, _stats_text(stats, scale, unit))
     ax.legend(loc="upper right", fontsize="small")
     ax.set_ylim(0, ax.get_ylim()[1] * 1.2)
     return ax

@@ -13,6 +13,7 @@ from typing import Any, NamedTuple
 import numpy as np
 import pandas as pd
 
+from roadprofile.plot import corner_note, legend_above
 from roadprofile.profile import ProfileError
 from vehicle.halfcar import HalfCar, speed_mps
 from vehicle.sweep import VERDICTS
@@ -209,18 +210,6 @@ def _quantity(quantity: str, known: Mapping, what: str):
     return known[quantity]
 
 
-def _legend_above(ax, entries: int, columns: int = 6) -> None:
-    # above the axes: a time history fills its axes, so any legend inside hides part of it
-    ax.legend(
-        loc="lower left",
-        bbox_to_anchor=(0.0, 1.0),
-        ncols=min(entries, columns),
-        fontsize="small",
-        frameon=False,
-        borderaxespad=0.2,
-    )
-
-
 # -- time histories --------------------------------------------------------------------------
 def response(
     frames_by_speed: Any,
@@ -289,7 +278,7 @@ def response(
     ax.set_ylabel(_label(spec))
     ax.grid(True, alpha=0.3)
     ax.axhline(0.0, color="0.5", linewidth=0.6, zorder=1)
-    _legend_above(ax, len(lines))
+    legend_above(ax, len(lines), columns=6)
     return ax
 
 
@@ -550,7 +539,7 @@ def frf(
     ax.set_ylabel(f"|H|, {spec.what} per road height [{unit}]")
     ax.grid(True, which="major", alpha=0.4)
     ax.grid(True, which="minor", alpha=0.12)
-    _legend_above(ax, len(speeds))
+    legend_above(ax, len(speeds), columns=6)
     return ax
 
 
@@ -561,13 +550,4 @@ def _draw_modes(ax, car: HalfCar) -> None:
         ax.axvline(row["frequency_hz"], color="0.45", linewidth=0.8, linestyle=":", zorder=1)
         names.append(f"{row['dominant']}: {row['frequency_hz']:.2f} Hz")
     # one box rather than a label per line: bounce and pitch lie too close to label apart
-    ax.annotate(
-        "natural frequencies (dotted)\n" + "\n".join(names),
-        xy=(0.02, 0.97),
-        xycoords="axes fraction",
-        ha="left",
-        va="top",
-        fontsize="small",
-        bbox={"boxstyle": "round", "facecolor": "white", "alpha": 0.85, "edgecolor": "0.7"},
-        gid="modes",
-    )
+    corner_note(ax, "natural frequencies (dotted)\n" + "\n".join(names), gid="modes")
