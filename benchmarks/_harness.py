@@ -116,6 +116,16 @@ def parse_args(
     return args
 
 
+def exit_status(ok: bool, quick: bool, what: str = "not judged") -> int:
+    """The benchmark's exit status: 0 if its requirements are met, else 1; 0 with ``--quick``
+    (`quick`), whose small sizes are no test of them, saying so: ``quick: WHAT (exit status 0)``.
+    """
+    if quick:
+        print(f"quick: {what} (exit status 0)")
+        return 0
+    return 0 if ok else 1
+
+
 def measure(
     function: Callable, *args: Any, repeats: int = 5, warmup: int = 0, **kwargs: Any
 ) -> Timing:

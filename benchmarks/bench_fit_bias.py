@@ -40,7 +40,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from _harness import Table, parse_args  # noqa: E402
+from _harness import Table, exit_status, parse_args  # noqa: E402
 from bench_synthesis import DEFAULT_VENV, peer_python  # noqa: E402
 
 import roadprofile as rp  # noqa: E402
@@ -128,10 +128,7 @@ def main(argv=None) -> int:
             failed |= label == "default" and abs(bias) >= MAX_BIAS
     table.print()
     print("requirement (default bias < 1 %):", "FAILED" if failed else "met")
-    if args.quick:
-        print(f"quick: not judged on {args.seeds} seeds (exit status 0)")
-        return 0
-    return 1 if failed else 0
+    return exit_status(not failed, args.quick, f"not judged on {args.seeds} seeds")
 
 
 if __name__ == "__main__":

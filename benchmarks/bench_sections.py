@@ -24,7 +24,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))  # our package, also when it is not installed
 
-from _harness import measure_child, parse_args, timing_table  # noqa: E402
+from _harness import exit_status, measure_child, parse_args, timing_table  # noqa: E402
 
 LENGTH_M, DX_M = 10_000.0, 0.05
 MAX_RATIO = 3.0
@@ -85,10 +85,7 @@ def main(argv: list[str] | None = None) -> int:
         + ("" if ok else "  FAIL")
     )
     print(f"({time.perf_counter() - started:.0f} s in all)")
-    if args.quick:
-        print("quick: not judged (exit status 0)")
-        return 0
-    return 0 if ok else 1
+    return exit_status(ok, args.quick)
 
 
 if __name__ == "__main__":

@@ -29,7 +29,7 @@ import sys
 import time
 from pathlib import Path
 
-from _harness import child_report, measure_child, round_robin, timing_table
+from _harness import child_report, exit_status, measure_child, round_robin, timing_table
 
 ROOT = Path(__file__).resolve().parents[1]
 LIMITS = {"tracks": 2.0, "laplace": 3.0}
@@ -134,10 +134,7 @@ def main(argv: list[str] | None = None) -> int:
         ok &= cpu_ratio <= limit
     peer = times["numpy-cholesky"].best_cpu
     print(f"two tracks / the numpy Cholesky peer (CPU): {times['tracks'].best_cpu / peer:.2f}x")
-    if args.quick:
-        print("quick: not judged (exit status 0)")
-        return 0
-    return 0 if ok else 1
+    return exit_status(ok, args.quick)
 
 
 if __name__ == "__main__":
