@@ -1,5 +1,8 @@
 """Fixtures shared by the test modules."""
 
+import importlib.util
+import subprocess
+import sys
 from pathlib import Path
 from typing import NamedTuple
 
@@ -10,6 +13,25 @@ import pytest
 SHARED_DATA = Path(__file__).resolve().parents[1] / ".." / "shared" / "data"
 #: The real measured profile: michalsorel/iri's profile_1, every 0.25 m, absolute elevations.
 MEASURED_PROFILE = SHARED_DATA / "measured_profile_sorel" / "profile_1.txt"
+#: The script that made the bundled walking-profiler passes, beside them.
+WALKING_PROFILER_SCRIPT = (
+    Path(__file__).resolve().parents[1] / "data" / "walking_profiler" / "make_passes.py"
+)
+#: The figures of the source paper that examples/reproduce_paper.py writes (and docs show).
+PAPER_FIGURES = (
+    "fig11_passes.png",
+    "fig12_histogram.png",
+    "fig13_psd.png",
+    "fig14_displacement.png",
+    "fig15_velocity.png",
+    "fig16_acceleration.png",
+)
+
+
+def run_python(code: str) -> str:
+    """What ``python -c CODE`` prints in a fresh interpreter (stripped): a clean import."""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    return done.stdout.strip()
 
 
 @pytest.fixture(scope="session")
@@ -25,6 +47,18 @@ def measured_profile():
         pytest.skip(f"measured profile absent: {path} (the repo's sibling ../shared)")
     x, z = np.loadtxt(path).T
     return rp.Profile(z, float(np.median(np.diff(x))), start=float(x[0]), name="sorel_1")
+
+
+@pytest.fixture(scope="session")
+def walking_profiler_script():
+    """`WALKING_PROFILER_SCRIPT` loaded as a module (skips where it is absent)."""
+    script = WALKING_PROFILER_SCRIPT
+    if not script.exists():
+        pytest.skip(f"generator script absent (not a source checkout): {script}")
+    spec = importlib.util.spec_from_file_location("make_passes", script)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
 
 
 class Result(NamedTuple):

@@ -1,23 +1,9 @@
 """The bundled walking-profiler passes: present, as documented, reproducible, useful."""
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 
 import roadprofile as rp
-
-SCRIPT = Path(__file__).resolve().parents[1] / "data" / "walking_profiler" / "make_passes.py"
-
-
-def load_script():
-    if not SCRIPT.exists():
-        pytest.skip(f"generator script absent (not a source checkout): {SCRIPT}")
-    spec = importlib.util.spec_from_file_location("make_passes", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_three_passes_at_the_walking_profiler_spacing():
@@ -35,8 +21,8 @@ def test_readme_says_the_data_are_synthetic():
     assert "0.2413" in text
 
 
-def test_files_are_what_the_script_makes():
-    script = load_script()
+def test_files_are_what_the_script_makes(walking_profiler_script):
+    script = walking_profiler_script
     truth = script.true_road()
     for number, (seed, p) in enumerate(
         zip(script.PASS_SEEDS, rp.datasets.walking_profiler(), strict=True), 1

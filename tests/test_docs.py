@@ -14,19 +14,12 @@ import pytest
 
 import roadprofile
 import vehicle
+from tests.conftest import PAPER_FIGURES
 
 ROOT = Path(__file__).resolve().parents[1]
 DOCS = ROOT / "docs"
 # an autodoc directive and the object it documents
 DIRECTIVE = re.compile(r"^\.\. auto(?:function|class|exception|data|module)::\s+(\S+)", re.M)
-PAPER_FIGURES = (
-    "fig11_passes.png",
-    "fig12_histogram.png",
-    "fig13_psd.png",
-    "fig14_displacement.png",
-    "fig15_velocity.png",
-    "fig16_acceleration.png",
-)
 
 # a URL, also scheme-relative (//host/...)
 REMOTE = re.compile(r"^(?:[a-z][a-z0-9+.-]*:)?//", re.I)

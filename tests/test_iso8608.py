@@ -9,29 +9,21 @@ from scipy import signal
 import roadprofile as rp
 from roadprofile import ProfileError, Spectrum, iso8608
 
-# ISO 8608, the table of road classes, Gd(n0) [1e-6 m^3] at n0 = 0.1 cycles/m:
-# lower limit, geometric mean, upper limit (A has no lower, H no upper limit)
-PUBLISHED_GD_N0 = {
-    "A": (0, 16, 32),
-    "B": (32, 64, 128),
-    "C": (128, 256, 512),
-    "D": (512, 1024, 2048),
-    "E": (2048, 4096, 8192),
-    "F": (8192, 16384, 32768),
-    "G": (32768, 65536, 131072),
-    "H": (131072, 262144, np.inf),
+# ISO 8608, the table of road classes [1e-6 m^3], each as lower limit, geometric mean,
+# upper limit (A has no lower, H no upper limit): Gd(n0) at n0 = 0.1 cycles/m, and
+# Phi(Omega0) at Omega0 = 1 rad/m as printed (rounded)
+PUBLISHED = {
+    "A": ((0, 16, 32), (0, 1, 2)),
+    "B": ((32, 64, 128), (2, 4, 8)),
+    "C": ((128, 256, 512), (8, 16, 32)),
+    "D": ((512, 1024, 2048), (32, 64, 128)),
+    "E": ((2048, 4096, 8192), (128, 256, 512)),
+    "F": ((8192, 16384, 32768), (512, 1024, 2048)),
+    "G": ((32768, 65536, 131072), (2048, 4096, 8192)),
+    "H": ((131072, 262144, np.inf), (8192, 16384, np.inf)),
 }
-# the same table, Phi(Omega0) [1e-6 m^3] at Omega0 = 1 rad/m, as printed (rounded)
-PUBLISHED_PHI_OMEGA0 = {
-    "A": (0, 1, 2),
-    "B": (2, 4, 8),
-    "C": (8, 16, 32),
-    "D": (32, 64, 128),
-    "E": (128, 256, 512),
-    "F": (512, 1024, 2048),
-    "G": (2048, 4096, 8192),
-    "H": (8192, 16384, np.inf),
-}
+PUBLISHED_GD_N0 = {letter: gd_n0 for letter, (gd_n0, _) in PUBLISHED.items()}
+PUBLISHED_PHI_OMEGA0 = {letter: phi for letter, (_, phi) in PUBLISHED.items()}
 
 
 def power_law_spectrum(gd_n0, w, dn=0.001, n_max=10.0):

@@ -4,16 +4,12 @@ The generator script beside the data knows where each pass really started on the
 road, so the shifts `align` finds and the error of the average can be checked against it.
 """
 
-import importlib.util
-from pathlib import Path
-
 import numpy as np
 import pytest
 from scipy import signal
 
 import roadprofile as rp
 
-SCRIPT = Path(__file__).resolve().parents[1] / "data" / "walking_profiler" / "make_passes.py"
 # the waveband 0.2413 m samples carry from one grid to another: from 4 samples (about
 # 1 m) up; below it lie the true road's content up to 2.83 cycles/m, which the samples
 # alias (the Nyquist frequency is 2.07 cycles/m), and the cubic spline's own error
@@ -22,19 +18,10 @@ LONGEST_M = 5.0
 EDGE_M = 10.0  # dropped at both ends of a filtered error: the filter's edge transients
 
 
-def load_script():
-    if not SCRIPT.exists():
-        pytest.skip(f"generator script absent (not a source checkout): {SCRIPT}")
-    spec = importlib.util.spec_from_file_location("make_passes", SCRIPT)
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 @pytest.fixture(scope="module")
-def survey():
+def survey(walking_profiler_script):
     """The truth, the bundled passes and where each pass's 0 m really lies on the truth."""
-    script = load_script()
+    script = walking_profiler_script
     truth = script.true_road()
     offsets = [script.walk(truth, seed)[2] for seed in script.PASS_SEEDS]
     return truth, rp.datasets.walking_profiler(), offsets

@@ -1,8 +1,6 @@
 """Tests of roadprofile.plot: the artists drawn, their data, units in labels, no plt.show."""
 
 import re
-import subprocess
-import sys
 import warnings
 
 import matplotlib
@@ -21,6 +19,7 @@ from scipy import stats as sps  # noqa: E402
 import roadprofile as rp  # noqa: E402
 from roadprofile import iso8608  # noqa: E402
 from roadprofile import plot as rplot  # noqa: E402
+from tests.conftest import run_python  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 
@@ -60,10 +59,7 @@ def legend_texts(ax):
 # -- the module ---------------------------------------------------------------------------
 def test_importing_plot_does_not_import_matplotlib():
     code = "import sys, roadprofile.plot; print('matplotlib' in sys.modules)"
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True
-    ).stdout
-    assert out.strip() == "False"
+    assert run_python(code) == "False"
 
 
 def test_plots_leave_rcparams_unchanged(road, three_passes):

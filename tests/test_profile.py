@@ -1,7 +1,5 @@
 """Profile: construction, validation, immutability, segment and resample."""
 
-import subprocess
-import sys
 
 import numpy as np
 import pandas as pd
@@ -9,6 +7,7 @@ import pytest
 
 import roadprofile as rp
 from roadprofile import Profile, ProfileError
+from tests.conftest import run_python
 
 
 def test_profile_error_is_a_value_error():
@@ -123,8 +122,7 @@ def test_import_roadprofile_does_not_import_matplotlib_or_statsmodels():
         "bad = [m for m in ('matplotlib', 'statsmodels') if m in sys.modules];"
         "print(','.join(bad))"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == ""
+    assert run_python(code) == ""
 
 
 def test_unknown_attribute_is_an_attribute_error():

@@ -8,15 +8,9 @@ from pathlib import Path
 
 import pytest
 
+from tests.conftest import PAPER_FIGURES as FIGURES
+
 SCRIPT = Path(__file__).resolve().parents[1] / "examples" / "reproduce_paper.py"
-FIGURES = (
-    "fig11_passes.png",
-    "fig12_histogram.png",
-    "fig13_psd.png",
-    "fig14_displacement.png",
-    "fig15_velocity.png",
-    "fig16_acceleration.png",
-)
 SPEEDS = (20, 40, 60, 80, 100, 120)
 VERDICTS = ("below warning", "warning", "intervention")
 # ISO 2631-1:1997 C.2.3 on aw: warning from 0.315 m/s^2, intervention where "uncomfortable"

@@ -2,8 +2,6 @@
 
 import dataclasses
 import math
-import subprocess
-import sys
 import warnings
 
 import numpy as np
@@ -12,6 +10,7 @@ from scipy import stats
 
 import roadprofile as rp
 from roadprofile.stats import NORMALITY_TESTS, ProfileStats, describe, histogram, sturges_groups
+from tests.conftest import run_python
 
 
 def random_profile():
@@ -230,8 +229,7 @@ def test_non_profile_input_is_an_error():
 
 def test_importing_stats_does_not_import_statsmodels():
     code = "import sys, roadprofile.stats; print('statsmodels' in sys.modules)"
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip() == "False"
+    assert run_python(code) == "False"
 
 
 def test_public_names_are_exported():

@@ -33,22 +33,31 @@ def test_read_still_asks_for_a_channel_and_lists_them(tmp_path):
     assert rp.read(path, channel="RIGHT").meta["channel"] == "RIGHT"
 
 
-def test_every_csv_column_but_distance_is_a_channel(tmp_path):
-    path = tmp_path / "two.csv"
-    path.write_text("elevation_left_mm,distance_m,elevation_right_mm\n1,0,4\n2,0.25,5\n3,0.5,6\n")
+@pytest.mark.parametrize(
+    ("file", "text", "names", "second", "dx"),
+    [
+        pytest.param(
+            "two.csv",
+            "elevation_left_mm,distance_m,elevation_right_mm\n1,0,4\n2,0.25,5\n3,0.5,6\n",
+            ["elevation_left_mm", "elevation_right_mm"],
+            [0.004, 0.005, 0.006],
+            0.25,
+            id="every column but distance",
+        ),
+        pytest.param(
+            "bare.csv", "0,1,4\n1,2,5\n2,3,6\n", ["column 1", "column 2"], [4, 5, 6], 1.0,
+            id="without header, named by position",
+        ),
+    ],
+)
+def test_every_csv_column_but_distance_is_a_channel(tmp_path, file, text, names, second, dx):
+    path = tmp_path / file
+    path.write_text(text)
     channels = rp.read_channels(path)
-    assert list(channels) == ["elevation_left_mm", "elevation_right_mm"]
-    np.testing.assert_allclose(channels["elevation_right_mm"].elevation, [0.004, 0.005, 0.006])
-    assert channels["elevation_left_mm"].dx == 0.25
-    assert channels["elevation_left_mm"].name == "two:elevation_left_mm"
-
-
-def test_a_csv_without_header_names_columns_by_position(tmp_path):
-    path = tmp_path / "bare.csv"
-    path.write_text("0,1,4\n1,2,5\n2,3,6\n")
-    channels = rp.read_channels(path)
-    assert list(channels) == ["column 1", "column 2"]
-    np.testing.assert_allclose(channels["column 2"].elevation, [4, 5, 6])
+    assert list(channels) == names
+    np.testing.assert_allclose(channels[names[1]].elevation, second)
+    assert channels[names[0]].dx == dx
+    assert channels[names[0]].name == f"{path.stem}:{names[0]}"
 
 
 def test_crg_long_sections_are_keyed_by_their_lateral_offset(tmp_path):

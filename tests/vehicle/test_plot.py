@@ -1,8 +1,6 @@
 """Tests of vehicle.plot: responses per speed, sweeps with thresholds and verdicts, FRF."""
 
 import math
-import subprocess
-import sys
 
 import matplotlib
 
@@ -18,6 +16,7 @@ from matplotlib.colors import to_rgba  # noqa: E402
 import roadprofile as rp  # noqa: E402
 import vehicle  # noqa: E402
 from roadprofile import ProfileError  # noqa: E402
+from tests.conftest import run_python  # noqa: E402
 from vehicle import plot as vplot  # noqa: E402
 
 SPEEDS = (20.0, 60.0, 120.0)
@@ -69,10 +68,7 @@ def threshold_lines(ax):
 # -- the module ---------------------------------------------------------------------------
 def test_importing_vehicle_and_its_plot_module_does_not_import_matplotlib():
     code = "import sys, vehicle, vehicle.plot; print('matplotlib' in sys.modules)"
-    out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True
-    ).stdout
-    assert out.strip() == "False"
+    assert run_python(code) == "False"
 
 
 def test_vehicle_plot_attribute_is_the_plot_module():
