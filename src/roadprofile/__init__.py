@@ -4,7 +4,7 @@ The public names are re-exported here. They load on first use (PEP 562), so
 ``import roadprofile`` stays fast and never imports matplotlib or statsmodels.
 """
 
-from roadprofile._lazy import lazy_package as _lazy_package
+from roadprofile.lazy import lazy_package as _lazy_package
 from roadprofile.profile import Profile, ProfileError
 
 __version__ = "0.1.0"

@@ -8,7 +8,7 @@ The public names load on first use (PEP 562), so ``import vehicle`` stays as fas
 ``import roadprofile`` and imports neither pandas nor scipy until a function needs them.
 """
 
-from roadprofile._lazy import lazy_package as _lazy_package
+from roadprofile.lazy import lazy_package as _lazy_package
 
 # public name -> module that defines it
 _EXPORTS = {
