@@ -23,13 +23,22 @@ __all__ = ["METHODS", "detrend"]
 
 def _integer(name: str, value: Any, minimum: int) -> int:
     if isinstance(value, bool):
-        raise ProfileError(f"{name}: expected an integer >= {minimum}, got {value!r}")
+        raise ProfileError(
+            f"{name}: expected an integer >= {minimum}, got {value!r}",
+            parameter=name,
+        )
     try:
         number = operator.index(value)
     except TypeError as exc:
-        raise ProfileError(f"{name}: expected an integer >= {minimum}, got {value!r}") from exc
+        raise ProfileError(
+            f"{name}: expected an integer >= {minimum}, got {value!r}",
+            parameter=name,
+        ) from exc
     if number < minimum:
-        raise ProfileError(f"{name}: expected an integer >= {minimum}, got {number}")
+        raise ProfileError(
+            f"{name}: expected an integer >= {minimum}, got {number}",
+            parameter=name,
+        )
     return number
 
 
@@ -42,7 +51,8 @@ def _poly(profile: Profile, *, order: int) -> tuple[np.ndarray, str]:
     order = _integer("order", order, 0)
     if order >= profile.n:
         raise ProfileError(
-            f"order: expected less than the number of samples ({profile.n}), got {order}"
+            f"order: expected less than the number of samples ({profile.n}), got {order}",
+            parameter="order",
         )
     fit = np.polynomial.Polynomial.fit(profile.distance, profile.elevation, deg=order)
     coef = fit.convert().coef  # in powers of distance [m]
@@ -75,7 +85,8 @@ def _highpass(
     if cutoff_wavelength <= 2 * profile.dx:
         raise ProfileError(
             f"cutoff_wavelength: expected more than twice the spacing ({2 * profile.dx:g} m, "
-            f"the Nyquist wavelength), got {cutoff_wavelength:g} m"
+            f"the Nyquist wavelength), got {cutoff_wavelength:g} m",
+            parameter="cutoff_wavelength",
         )
     sos = signal.butter(
         order, 1.0 / cutoff_wavelength, btype="highpass", fs=1.0 / profile.dx, output="sos"
@@ -86,7 +97,8 @@ def _highpass(
     if padlen < default_pad:
         raise ProfileError(
             f"order: a Butterworth of order {order} needs more than {default_pad + 1} samples "
-            f"for zero-phase filtering, the profile has {profile.n}"
+            f"for zero-phase filtering, the profile has {profile.n}",
+            parameter="order",
         )
     filtered = signal.sosfiltfilt(sos, profile.elevation, padtype="odd", padlen=padlen)
     return (
@@ -105,12 +117,14 @@ def _moving_average(profile: Profile, *, window: float) -> tuple[np.ndarray, str
     size = 2 * half + 1
     if half < 1:
         raise ProfileError(
-            f"window: expected at least 2 samples ({2 * profile.dx:g} m), got {window:g} m"
+            f"window: expected at least 2 samples ({2 * profile.dx:g} m), got {window:g} m",
+            parameter="window",
         )
     if size > profile.n:
         raise ProfileError(
             f"window: {window:g} m ({size} samples) is longer than the profile "
-            f"({profile.n} samples, {profile.length:g} m)"
+            f"({profile.n} samples, {profile.length:g} m)",
+            parameter="window",
         )
     z = profile.elevation
     # point reflection about the end samples: a linear trend continues through the ends
@@ -141,12 +155,16 @@ def _check_parameters(method: str, func: Callable, kw: dict[str, Any]) -> None:
         if name not in params:
             raise ProfileError(
                 f"{name}: not a parameter of detrend method {method!r} (its parameters: "
-                f"{known}; methods: {', '.join(METHODS)})"
+                f"{known}; methods: {', '.join(METHODS)})",
+                parameter=name,
+                mentions=params,  # its parameters, listed
             )
     for name, param in params.items():
         if param.default is inspect.Parameter.empty and name not in kw:
             raise ProfileError(
-                f"{name}: required by detrend method {method!r} (its parameters: {known})"
+                f"{name}: required by detrend method {method!r} (its parameters: {known})",
+                parameter=name,
+                mentions=params,
             )
 
 
@@ -195,10 +213,16 @@ def detrend(profile: Profile, method: str = "linear", **kw: Any) -> Profile:
        filtering. IEEE Trans. Signal Processing 44(4), 988-992 (``sosfiltfilt``).
     """
     if not isinstance(profile, Profile):
-        raise ProfileError(f"profile: expected a Profile, got {type(profile).__name__}")
+        raise ProfileError(
+            f"profile: expected a Profile, got {type(profile).__name__}",
+            parameter="profile",
+        )
     func = _METHODS.get(method) if isinstance(method, str) else None
     if func is None:
-        raise ProfileError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+        raise ProfileError(
+            f"method: expected one of {', '.join(METHODS)}, got {method!r}",
+            parameter="method",
+        )
     _check_parameters(method, func, kw)
     elevation, description = func(profile, **kw)
     return profile.derive(elevation, step=f"detrend {method}: {description}")

@@ -41,7 +41,10 @@ def _axes(ax, figsize):
 
 def _scale(units: str) -> float:
     if units not in ELEVATION_UNITS:
-        raise ProfileError(f"units: expected one of {', '.join(ELEVATION_UNITS)}, got {units!r}")
+        raise ProfileError(
+            f"units: expected one of {', '.join(ELEVATION_UNITS)}, got {units!r}",
+            parameter="units",
+        )
     return ELEVATION_UNITS[units]
 
 
@@ -56,7 +59,7 @@ def _profiles(value: Any, what: str) -> list[Profile]:
     except TypeError:
         items = [items]
     if not items:
-        raise ProfileError(f"{what}: expected at least one Profile, got none")
+        raise ProfileError(f"{what}: expected at least one Profile, got none", parameter=what)
     for i, item in enumerate(items):
         if not isinstance(item, Profile):
             raise ProfileError(
@@ -67,7 +70,10 @@ def _profiles(value: Any, what: str) -> list[Profile]:
 
 def _one_profile(value: Any, what: str) -> Profile:
     if not isinstance(value, Profile):
-        raise ProfileError(f"{what}: expected a roadprofile.Profile, got {type(value).__name__}")
+        raise ProfileError(
+            f"{what}: expected a roadprofile.Profile, got {type(value).__name__}",
+            parameter=what,
+        )
     return value
 
 
@@ -137,7 +143,8 @@ def _labels(label, items: list[Profile]) -> list[str]:
     labels = [label] if isinstance(label, str) else list(label)
     if len(labels) != len(items):
         raise ProfileError(
-            f"label: expected {len(items)} label(s), one per profile, got {label!r}"
+            f"label: expected {len(items)} label(s), one per profile, got {label!r}",
+            parameter="label",
         )
     return labels
 
@@ -323,13 +330,17 @@ def psd(spectrum, ax=None, *, classes: bool = True, fit=None, octave: int | None
 
     if not isinstance(spectrum, Spectrum):
         raise ProfileError(
-            f"spectrum: expected a roadprofile.Spectrum, got {type(spectrum).__name__}"
+            f"spectrum: expected a roadprofile.Spectrum, got {type(spectrum).__name__}",
+            parameter="spectrum",
         )
     if octave is not None and octave not in (1, 3):
-        raise ProfileError(f"octave: expected 1, 3 or None, got {octave!r}")
+        raise ProfileError(f"octave: expected 1, 3 or None, got {octave!r}", parameter="octave")
     keep = (spectrum.n > 0) & (spectrum.gd > 0)
     if not keep.any():
-        raise ProfileError("spectrum: no value with n > 0 and Gd > 0 to draw on log axes")
+        raise ProfileError(
+            "spectrum: no value with n > 0 and Gd > 0 to draw on log axes",
+            parameter="spectrum",
+        )
     ax = _axes(ax, _SIZE_PSD)
     ax.set_xscale("log")
     ax.set_yscale("log")
@@ -522,9 +533,15 @@ def _iri_bars(data, segment_length):
 
     values = np.asarray(data, dtype=np.float64)
     if values.ndim != 1 or values.size == 0:
-        raise ProfileError("series_or_values: expected a 1-D series of IRI values [m/km]")
+        raise ProfileError(
+            "series_or_values: expected a 1-D series of IRI values [m/km]",
+            parameter="series_or_values",
+        )
     if not np.isfinite(values).all() or (values < 0).any():
-        raise ProfileError("series_or_values: expected finite IRI values >= 0 [m/km]")
+        raise ProfileError(
+            "series_or_values: expected finite IRI values >= 0 [m/km]",
+            parameter="series_or_values",
+        )
     index = data.index if isinstance(data, pd.Series) else None
     if isinstance(index, pd.IntervalIndex):
         return (
@@ -539,10 +556,14 @@ def _iri_bars(data, segment_length):
         except (TypeError, ValueError) as exc:
             raise ProfileError(
                 "series_or_values: expected an index of segment start distances [m] or "
-                f"intervals, got {index.dtype}"
+                f"intervals, got {index.dtype}",
+                parameter="series_or_values",
             ) from exc
         if starts.size > 1 and (np.diff(starts) <= 0).any():
-            raise ProfileError("series_or_values: expected increasing segment start distances")
+            raise ProfileError(
+                "series_or_values: expected increasing segment start distances",
+                parameter="series_or_values",
+            )
         last = segment_length if segment_length is not None else _last_width(starts)
         width = np.append(np.diff(starts), float(last))
         return starts, width, values, "distance [m]"
@@ -554,5 +575,8 @@ def _iri_bars(data, segment_length):
 
 def _last_width(starts: np.ndarray) -> float:
     if starts.size < 2:
-        raise ProfileError("segment_length: needed to draw a single segment indexed by distance")
+        raise ProfileError(
+            "segment_length: needed to draw a single segment indexed by distance",
+            parameter="segment_length",
+        )
     return float(starts[-1] - starts[-2])

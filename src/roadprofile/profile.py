@@ -27,13 +27,22 @@ class ProfileError(ValueError):
         The name of the parameter that was bad (``"segment_length"``), when one was: the
         message then starts with ``"parameter: "``. An application names its own option for
         it (the command line: ``--segment``). None when the error is of a file or a line.
+    mentions : iterable of str, optional
+        The other parameters the message names after its start, as a caller of the library
+        writes them: ``dx=0.25`` (a value), ``pass dx=`` (what to do), ``segment_length``
+        (a name with an underscore). An application rewords exactly these for its own
+        options (the command line: ``use --dx``, ``--segment``); the rest of the message is
+        prose for both.
     """
 
-    def __init__(self, *args: object, parameter: str | None = None) -> None:
+    def __init__(
+        self, *args: object, parameter: str | None = None, mentions: Iterable[str] = ()
+    ) -> None:
         super().__init__(*args)
-        # an instance attribute: BaseException pickles __dict__ with the args, so the
-        # parameter survives a process pool (a survey's workers send errors back)
+        # instance attributes: BaseException pickles __dict__ with the args, so they
+        # survive a process pool (a survey's workers send errors back)
         self.parameter = parameter
+        self.mentions = tuple(mentions)
 
 
 class Kept:
@@ -59,7 +68,10 @@ def _read_only_copy(values: Any, what: str) -> np.ndarray:
     try:
         array = np.array(values, dtype=np.float64, copy=True)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"{what}: expected numbers, got {type(values).__name__}") from exc
+        raise ProfileError(
+            f"{what}: expected numbers, got {type(values).__name__}",
+            parameter=what,
+        ) from exc
     array.setflags(write=False)
     return array
 
@@ -111,15 +123,22 @@ class Profile:
     ) -> None:
         z = _read_only_copy(elevation, "elevation")
         if z.ndim != 1:
-            raise ProfileError(f"elevation: expected a 1-D array, got shape {z.shape}")
+            raise ProfileError(
+                f"elevation: expected a 1-D array, got shape {z.shape}",
+                parameter="elevation",
+            )
         if z.size < 2:
-            raise ProfileError(f"elevation: expected at least 2 samples, got {z.size}")
+            raise ProfileError(
+                f"elevation: expected at least 2 samples, got {z.size}",
+                parameter="elevation",
+            )
         bad = ~np.isfinite(z)
         if bad.any():
             first = int(np.flatnonzero(bad)[0])
             raise ProfileError(
                 f"elevation: {int(bad.sum())} NaN or infinite value(s), the first at "
-                f"sample {first}; expected finite elevations in metres"
+                f"sample {first}; expected finite elevations in metres",
+                parameter="elevation"
             )
         try:
             dx = float(dx)
@@ -127,9 +146,15 @@ class Profile:
         except (TypeError, ValueError) as exc:
             raise ProfileError(f"dx and start: expected numbers, got {dx!r}, {start!r}") from exc
         if not np.isfinite(dx) or dx <= 0:
-            raise ProfileError(f"dx: expected a positive sample spacing in metres, got {dx!r}")
+            raise ProfileError(
+                f"dx: expected a positive sample spacing in metres, got {dx!r}",
+                parameter="dx",
+            )
         if not np.isfinite(start):
-            raise ProfileError(f"start: expected a finite distance in metres, got {start!r}")
+            raise ProfileError(
+                f"start: expected a finite distance in metres, got {start!r}",
+                parameter="start",
+            )
         self._elevation = z
         self._dx = dx
         self._start = start
@@ -282,12 +307,21 @@ class Profile:
         try:
             dx = float(dx)
         except (TypeError, ValueError) as exc:
-            raise ProfileError(f"dx: expected a positive spacing in metres, got {dx!r}") from exc
+            raise ProfileError(
+                f"dx: expected a positive spacing in metres, got {dx!r}",
+                parameter="dx",
+            ) from exc
         if not np.isfinite(dx) or dx <= 0:
-            raise ProfileError(f"dx: expected a positive spacing in metres, got {dx!r}")
+            raise ProfileError(
+                f"dx: expected a positive spacing in metres, got {dx!r}",
+                parameter="dx",
+            )
         count = int(np.floor(self.length / dx + 1e-9)) + 1
         if count < 2:
-            raise ProfileError(f"dx: {dx:g} m leaves fewer than 2 samples over {self.length:g} m")
+            raise ProfileError(
+                f"dx: {dx:g} m leaves fewer than 2 samples over {self.length:g} m",
+                parameter="dx",
+            )
         x_new = self._start + dx * np.arange(count)
         z_new = np.interp(x_new, self.distance, self._elevation)
         return self.derive(

@@ -200,7 +200,10 @@ class Spectrum:
         ISO 8608:2016 (reporting of PSD values in octave and one-third octave bands).
         """
         if fraction not in OCTAVE_FRACTIONS:
-            raise ProfileError(f"fraction: expected one of {OCTAVE_FRACTIONS}, got {fraction!r}")
+            raise ProfileError(
+                f"fraction: expected one of {OCTAVE_FRACTIONS}, got {fraction!r}",
+                parameter="fraction",
+            )
         keep = self.n > 0
         if not keep.any():
             raise ProfileError("octave: the spectrum has no frequency above 0")
@@ -229,7 +232,8 @@ class Spectrum:
 def _check_profile(profile: Any) -> Profile:
     if not isinstance(profile, Profile):
         raise ProfileError(
-            f"profile: expected a roadprofile.Profile, got {type(profile).__name__}"
+            f"profile: expected a roadprofile.Profile, got {type(profile).__name__}",
+            parameter="profile",
         )
     return profile
 
@@ -241,19 +245,27 @@ def _nperseg(profile: Profile, segment_length: float | None) -> int:
     try:
         segment_length = float(segment_length)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"segment_length: expected metres, got {segment_length!r}") from exc
+        raise ProfileError(
+            f"segment_length: expected metres, got {segment_length!r}",
+            parameter="segment_length",
+        ) from exc
     if not np.isfinite(segment_length) or segment_length <= 0:
-        raise ProfileError(f"segment_length: expected a positive length [m], got {segment_length}")
+        raise ProfileError(
+            f"segment_length: expected a positive length [m], got {segment_length}",
+            parameter="segment_length",
+        )
     if segment_length > extent * (1 + 1e-9):
         raise ProfileError(
             f"segment_length: {segment_length:g} m is longer than the profile "
-            f"({profile.n} samples x {profile.dx:g} m = {extent:g} m)"
+            f"({profile.n} samples x {profile.dx:g} m = {extent:g} m)",
+            parameter="segment_length",
         )
     nperseg = min(int(round(segment_length / profile.dx)), profile.n)
     if nperseg < 8:
         raise ProfileError(
             f"segment_length: {segment_length:g} m holds {nperseg} samples at dx="
-            f"{profile.dx:g} m; expected at least 8"
+            f"{profile.dx:g} m; expected at least 8",
+            parameter="segment_length",
         )
     return nperseg
 
@@ -266,7 +278,8 @@ def _window(window: Any, nperseg: int) -> np.ndarray:
     except (TypeError, ValueError) as exc:
         raise ProfileError(
             f"window: expected a scipy.signal.get_window name such as 'hann' or 'boxcar', "
-            f"got {window!r} ({exc})"
+            f"got {window!r} ({exc})",
+            parameter="window",
         ) from exc
 
 
@@ -359,16 +372,28 @@ def psd(
     """
     profile = _check_profile(profile)
     if method not in METHODS:
-        raise ProfileError(f"method: expected one of {tuple(METHODS)}, got {method!r}")
+        raise ProfileError(
+            f"method: expected one of {tuple(METHODS)}, got {method!r}",
+            parameter="method",
+        )
     if detrend not in DETRENDS:
-        raise ProfileError(f"detrend: expected one of {DETRENDS}, got {detrend!r}")
+        raise ProfileError(
+            f"detrend: expected one of {DETRENDS}, got {detrend!r}",
+            parameter="detrend",
+        )
     if method == "periodogram":
         if segment_length is not None:
-            raise ProfileError("segment_length: not used by method='periodogram' (one segment)")
+            raise ProfileError(
+                "segment_length: not used by method='periodogram' (one segment)",
+                parameter="segment_length",
+            )
         nperseg = profile.n
     else:
         if not isinstance(overlap, int | float) or not 0 <= overlap < 1:
-            raise ProfileError(f"overlap: expected a fraction 0 <= overlap < 1, got {overlap!r}")
+            raise ProfileError(
+                f"overlap: expected a fraction 0 <= overlap < 1, got {overlap!r}",
+                parameter="overlap",
+            )
         nperseg = _nperseg(profile, segment_length)
     z = np.asarray(profile.elevation)
     n, gd, n_segments = METHODS[method](z, profile.dx, nperseg, window, overlap, detrend)

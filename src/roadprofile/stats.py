@@ -151,13 +151,19 @@ def sturges_groups(n: int) -> int:
        ``n = 1 + 3.32 log10(N)``.
     """
     if isinstance(n, bool) or int(n) != n or n < 1:
-        raise ProfileError(f"n: expected a positive whole number of data, got {n!r}")
+        raise ProfileError(
+            f"n: expected a positive whole number of data, got {n!r}",
+            parameter="n",
+        )
     return math.ceil(1 + 3.32 * math.log10(int(n)))
 
 
 def _check_profile(profile: Profile) -> np.ndarray:
     if not isinstance(profile, Profile):
-        raise ProfileError(f"profile: expected a Profile, got {type(profile).__name__}")
+        raise ProfileError(
+            f"profile: expected a Profile, got {type(profile).__name__}",
+            parameter="profile",
+        )
     return profile.elevation
 
 
@@ -209,7 +215,8 @@ def describe(profile: Profile, *, normality: str = "anderson") -> ProfileStats:
     z = _check_profile(profile)
     if normality not in _NORMALITY:
         raise ProfileError(
-            f"normality: expected one of {', '.join(NORMALITY_TESTS)}, got {normality!r}"
+            f"normality: expected one of {', '.join(NORMALITY_TESTS)}, got {normality!r}",
+            parameter="normality",
         )
     if np.ptp(z) == 0:
         raise ProfileError(
@@ -220,7 +227,10 @@ def describe(profile: Profile, *, normality: str = "anderson") -> ProfileStats:
     try:
         statistic, pvalue = test(z)
     except ValueError as exc:
-        raise ProfileError(f"normality: {test_name} test on {z.size} samples: {exc}") from exc
+        raise ProfileError(
+            f"normality: {test_name} test on {z.size} samples: {exc}",
+            parameter="normality",
+        ) from exc
     mean = float(np.mean(z))
     return ProfileStats(
         n=int(z.size),
@@ -277,5 +287,6 @@ def histogram(profile: Profile, bins: int | str | np.ndarray = "sturges"):
     except (ValueError, TypeError) as exc:
         raise ProfileError(
             f"bins: expected 'sturges', a number of groups, increasing edges in metres or a "
-            f"numpy.histogram rule, got {bins!r} ({exc})"
+            f"numpy.histogram rule, got {bins!r} ({exc})",
+            parameter="bins",
         ) from exc

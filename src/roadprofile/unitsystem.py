@@ -41,7 +41,10 @@ def check_units(units: Any) -> str:
     """`units` as ``"si"`` or ``"us"`` (case-insensitive); anything else is a ProfileError."""
     text = str(units).strip().lower() if isinstance(units, str) else None
     if text not in UNIT_SYSTEMS:
-        raise ProfileError(f"units: expected one of {', '.join(UNIT_SYSTEMS)}, got {units!r}")
+        raise ProfileError(
+            f"units: expected one of {', '.join(UNIT_SYSTEMS)}, got {units!r}",
+            parameter="units",
+        )
     return text
 
 

@@ -178,10 +178,10 @@ class HalfCar:
             expected = "a non-negative" if name in _MAY_BE_ZERO else "a positive"
             problem = f"{name}: expected {expected} finite number in {_UNITS[name]}, got {value!r}"
             if isinstance(value, bool) or not isinstance(value, numbers.Real):
-                raise ProfileError(problem)
+                raise ProfileError(problem, parameter=name)
             value = float(value)
             if not math.isfinite(value) or value < 0 or (value == 0 and name not in _MAY_BE_ZERO):
-                raise ProfileError(problem)
+                raise ProfileError(problem, parameter=name)
             object.__setattr__(self, name, value)
 
     # -- construction --------------------------------------------------------------
@@ -215,7 +215,7 @@ class HalfCar:
         try:
             return cls(**parameters)
         except ProfileError as exc:
-            raise ProfileError(f"{source}: {exc}") from None
+            raise ProfileError(f"{source}: {exc}", mentions=exc.mentions) from None
 
     def replace(self, **changes: Any) -> HalfCar:
         """A copy with some parameters changed, e.g. ``car.replace(c1=8000)``."""
@@ -223,7 +223,8 @@ class HalfCar:
         if unknown:
             raise ProfileError(
                 f"replace: unknown car parameter(s) {', '.join(map(repr, unknown))}; "
-                f"expected some of {', '.join(_UNITS)}"
+                f"expected some of {', '.join(_UNITS)}",
+                parameter="replace",
             )
         return dataclasses.replace(self, **changes)
 
@@ -438,7 +439,8 @@ class HalfCar:
         freq = np.array(freq_hz, dtype=float, ndmin=1)
         if freq.ndim != 1 or freq.size == 0 or not np.all(np.isfinite(freq)) or np.any(freq < 0):
             raise ProfileError(
-                f"freq_hz: expected a 1-D array of finite frequencies >= 0 in Hz, got {freq_hz!r}"
+                f"freq_hz: expected a 1-D array of finite frequencies >= 0 in Hz, got {freq_hz!r}",
+                parameter="freq_hz",
             )
         delay = self.wheelbase / speed_mps(speed_kmh)
         omega = 2 * np.pi * freq

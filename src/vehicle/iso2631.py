@@ -217,7 +217,8 @@ def weighting_filter(fs, weighting="k"):
     if max(inner) >= nyquist:
         raise ProfileError(
             f"fs: {fs:g} Hz is too low for weighting W{name}: expected more than "
-            f"{2 * max(inner):g} Hz (twice its highest corner, {max(inner):g} Hz)"
+            f"{2 * max(inner):g} Hz (twice its highest corner, {max(inner):g} Hz)",
+            parameter="fs",
         )
 
     def prewarp(f_hz):
@@ -265,7 +266,8 @@ def weighted_acceleration(acceleration, fs, *, weighting="k", method="fft"):
         apply = _METHODS[method]
     except (KeyError, TypeError):
         raise ProfileError(
-            f"method: expected one of {', '.join(map(repr, _METHODS))}, got {method!r}"
+            f"method: expected one of {', '.join(map(repr, _METHODS))}, got {method!r}",
+            parameter="method",
         ) from None
     return apply(x, fs, name)
 
@@ -305,7 +307,8 @@ def iso2631(acceleration, fs, *, weighting="k", method="fft"):
     if x.size < window:
         raise ProfileError(
             f"acceleration: expected at least {window} samples ({MTVV_INTEGRATION_S:g} s at "
-            f"fs = {fs:g} Hz, the MTVV integration time), got {x.size}"
+            f"fs = {fs:g} Hz, the MTVV integration time), got {x.size}",
+            parameter="acceleration",
         )
     aw_t = weighted_acceleration(x, fs, weighting=name, method=method)
     duration = x.size / fs
@@ -341,7 +344,7 @@ def comfort_label(aw):
     ISO 2631-1:1997, Annex C, clause C.2.3.
     """
     if isinstance(aw, bool) or not isinstance(aw, numbers.Real) or not aw >= 0 or aw == _INF:
-        raise ProfileError(f"aw: expected a finite number >= 0 m/s^2, got {aw!r}")
+        raise ProfileError(f"aw: expected a finite number >= 0 m/s^2, got {aw!r}", parameter="aw")
     return COMFORT_SCALE[bisect.bisect_right(COMFORT_BOUNDARIES, float(aw))][0]
 
 
@@ -469,36 +472,51 @@ def _weighting(weighting):
     if key not in WEIGHTINGS:
         raise ProfileError(
             f"weighting: expected one of {', '.join(map(repr, WEIGHTINGS))} "
-            f"(or 'Wk', 'Wd', ...), got {weighting!r}"
+            f"(or 'Wk', 'Wd', ...), got {weighting!r}",
+            parameter="weighting",
         )
     return key, WEIGHTINGS[key]
 
 
 def _sampling_frequency(fs):
     if isinstance(fs, bool) or not isinstance(fs, numbers.Real) or not 0 < fs < _INF:
-        raise ProfileError(f"fs: expected a finite sampling frequency > 0 Hz, got {fs!r}")
+        raise ProfileError(
+            f"fs: expected a finite sampling frequency > 0 Hz, got {fs!r}",
+            parameter="fs",
+        )
     return float(fs)
 
 
 def _signal(acceleration):
     if isinstance(acceleration, pd.DataFrame):
-        raise ProfileError("acceleration: expected a 1-D array or Series, got a DataFrame")
+        raise ProfileError(
+            "acceleration: expected a 1-D array or Series, got a DataFrame",
+            parameter="acceleration",
+        )
     values = acceleration.to_numpy() if isinstance(acceleration, pd.Series) else acceleration
     try:
         x = np.asarray(values, dtype=float)
     except (TypeError, ValueError):
         raise ProfileError(
-            f"acceleration: expected numbers in m/s^2, got {type(acceleration).__name__}"
+            f"acceleration: expected numbers in m/s^2, got {type(acceleration).__name__}",
+            parameter="acceleration",
         ) from None
     if x.ndim != 1:
-        raise ProfileError(f"acceleration: expected a 1-D array, got shape {x.shape}")
+        raise ProfileError(
+            f"acceleration: expected a 1-D array, got shape {x.shape}",
+            parameter="acceleration",
+        )
     if x.size == 0:
-        raise ProfileError("acceleration: expected samples, got an empty array")
+        raise ProfileError(
+            "acceleration: expected samples, got an empty array",
+            parameter="acceleration",
+        )
     bad = np.flatnonzero(~np.isfinite(x))
     if bad.size:
         raise ProfileError(
             f"acceleration: expected finite values, sample {bad[0]} is {x[bad[0]]!r}"
-            f" ({bad.size} non-finite in all)"
+            f" ({bad.size} non-finite in all)",
+            parameter="acceleration",
         )
     return x
 
@@ -507,7 +525,10 @@ def _frequencies(freq_hz):
     try:
         freq = np.asarray(freq_hz, dtype=float)
     except (TypeError, ValueError):
-        raise ProfileError(f"freq_hz: expected numbers in Hz, got {freq_hz!r}") from None
+        raise ProfileError(
+            f"freq_hz: expected numbers in Hz, got {freq_hz!r}",
+            parameter="freq_hz",
+        ) from None
     if not np.all(np.isfinite(freq) & (freq >= 0)):
-        raise ProfileError("freq_hz: expected finite frequencies >= 0 Hz")
+        raise ProfileError("freq_hz: expected finite frequencies >= 0 Hz", parameter="freq_hz")
     return freq

@@ -170,10 +170,14 @@ def _frames(frames_by_speed: Any) -> list[tuple[float, pd.DataFrame]]:
     else:
         raise ProfileError(
             "frames_by_speed: expected a mapping of speed [km/h] to vehicle.simulate frames, "
-            f"or a sequence of such frames, got {type(frames_by_speed).__name__}"
+            f"or a sequence of such frames, got {type(frames_by_speed).__name__}",
+            parameter="frames_by_speed",
         )
     if not items:
-        raise ProfileError("frames_by_speed: expected at least one vehicle.simulate frame")
+        raise ProfileError(
+            "frames_by_speed: expected at least one vehicle.simulate frame",
+            parameter="frames_by_speed",
+        )
     pairs = []
     for key, frame in items:
         if not isinstance(frame, pd.DataFrame):
@@ -189,7 +193,10 @@ def _speed_kmh(value: Any, what: str) -> float:
     try:
         speed_mps(value)  # the vehicle package's check of a speed
     except ProfileError:
-        raise ProfileError(f"{what}: expected a positive speed in km/h, got {value!r}") from None
+        raise ProfileError(
+            f"{what}: expected a positive speed in km/h, got {value!r}",
+            parameter=what,
+        ) from None
     return float(value)
 
 
@@ -205,7 +212,10 @@ def _attr_speed(frame: Any, index: int) -> float:
 
 def _quantity(quantity: str, known: Mapping, what: str):
     if quantity not in known:
-        raise ProfileError(f"{what}: expected one of {', '.join(known)}, got {quantity!r}")
+        raise ProfileError(
+            f"{what}: expected one of {', '.join(known)}, got {quantity!r}",
+            parameter=what,
+        )
     return known[quantity]
 
 
@@ -300,7 +310,9 @@ def _stacked(lines, colours, ax, spec: Quantity, xlabel: str):
         axes = np.asarray(ax, dtype=object).ravel()
         if axes.size != len(lines):
             raise ProfileError(
-                f"ax: with stacked=True expected {len(lines)} Axes, one per speed, got {axes.size}"
+                f"ax: with stacked=True expected {len(lines)} Axes, one per speed, got "
+                f"{axes.size}",
+                parameter="ax",
             )
     for panel, (xs, ys, text), colour in zip(axes, lines, colours, strict=True):
         panel.plot(xs, ys, color=colour, linewidth=0.9, label=text)
@@ -358,12 +370,14 @@ def sweep(table: pd.DataFrame, quantity: str = "body_acc", ax=None, *, threshold
     spec, columns = _quantity(quantity, SWEEP_QUANTITIES, "quantity")
     if not isinstance(table, pd.DataFrame):
         raise ProfileError(
-            f"table: expected a vehicle.sweep DataFrame, got {type(table).__name__}"
+            f"table: expected a vehicle.sweep DataFrame, got {type(table).__name__}",
+            parameter="table",
         )
     missing = [column for column in columns if column not in table.columns]
     if missing:
         raise ProfileError(
-            f"table: no column {', '.join(map(repr, missing))}; expected a vehicle.sweep table"
+            f"table: no column {', '.join(map(repr, missing))}; expected a vehicle.sweep table",
+            parameter="table",
         )
     parts = _track_parts(table)
     speeds = np.asarray(parts[0][1].index, dtype=float)
@@ -415,7 +429,7 @@ def _track_parts(table: pd.DataFrame) -> list[tuple[str | None, pd.DataFrame]]:
     ]
     speeds = [list(part.index) for _, part in parts]
     if any(s != speeds[0] for s in speeds):
-        raise ProfileError("table: expected the same speeds on every track")
+        raise ProfileError("table: expected the same speeds on every track", parameter="table")
     return parts
 
 
@@ -426,7 +440,8 @@ def _judged_column(table: pd.DataFrame, columns: Sequence[str]) -> str | None:
     metrics = table["verdict_metric"].unique()
     if metrics.size != 1:
         raise ProfileError(
-            f"table: expected one verdict_metric for all speeds, got {', '.join(metrics)}"
+            f"table: expected one verdict_metric for all speeds, got {', '.join(metrics)}",
+            parameter="table",
         )
     return metrics[0] if metrics[0] in columns else None
 
@@ -438,7 +453,8 @@ def _draw_judged(
     unknown = set(verdicts) - set(VERDICTS)
     if unknown:
         raise ProfileError(
-            f"table: verdict {sorted(unknown)[0]!r}; expected one of {', '.join(VERDICTS)}"
+            f"table: verdict {sorted(unknown)[0]!r}; expected one of {', '.join(VERDICTS)}",
+            parameter="table",
         )
     ax.plot(
         speeds,
@@ -480,7 +496,10 @@ def _draw_thresholds(ax, table: pd.DataFrame, spec: Quantity) -> None:
     for name in ("warning", "intervention"):
         values = table[f"{name}_threshold"].unique()
         if values.size != 1:
-            raise ProfileError(f"table: expected one {name}_threshold for all speeds")
+            raise ProfileError(
+                f"table: expected one {name}_threshold for all speeds",
+                parameter="table",
+            )
         level = float(values[0]) * spec.factor
         ax.axhline(
             level,
@@ -529,13 +548,17 @@ def frf(
     The state-space model of `HalfCar.state_space`; ``H(w) = C (jwI - A)^-1 B u + D u``.
     """
     if not isinstance(car, HalfCar):
-        raise ProfileError(f"car: expected a vehicle.HalfCar, got {type(car).__name__}")
+        raise ProfileError(
+            f"car: expected a vehicle.HalfCar, got {type(car).__name__}",
+            parameter="car",
+        )
     spec = _quantity(quantity, QUANTITIES, "quantity")
     speeds = [_speed_kmh(v, "speed_kmh") for v in np.atleast_1d(speed_kmh)]
     freq = np.geomspace(0.1, 30.0, 400) if freq_hz is None else np.asarray(freq_hz, float)
     if freq.ndim != 1 or freq.size < 2 or not np.all(np.isfinite(freq) & (freq > 0)):
         raise ProfileError(
-            f"freq_hz: expected at least two finite frequencies > 0 in Hz, got {freq_hz!r}"
+            f"freq_hz: expected at least two finite frequencies > 0 in Hz, got {freq_hz!r}",
+            parameter="freq_hz",
         )
     ax = _new_axes(_SIZE_FRF)[0] if ax is None else ax
     for speed, colour in zip(speeds, _speed_colours(len(speeds)), strict=True):

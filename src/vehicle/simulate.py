@@ -65,7 +65,8 @@ def _modes(a: np.ndarray) -> _Modes:
         raise ProfileError(
             "car: the state matrix has (nearly) repeated eigenvalues, e.g. an exactly "
             f"critically damped mode (eigenvector condition number {condition:.3g}); "
-            "change a damping coefficient slightly"
+            "change a damping coefficient slightly",
+            parameter="car",
         )
     keep = eigenvalues.imag >= 0
     return _Modes(
@@ -83,9 +84,12 @@ def _output_step(natural: float, dt: Any) -> float:
     try:
         value = float(dt)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"dt: expected a positive time step in s, got {dt!r}") from exc
+        raise ProfileError(
+            f"dt: expected a positive time step in s, got {dt!r}",
+            parameter="dt",
+        ) from exc
     if not math.isfinite(value) or value <= 0:
-        raise ProfileError(f"dt: expected a positive time step in s, got {dt!r}")
+        raise ProfileError(f"dt: expected a positive time step in s, got {dt!r}", parameter="dt")
     return value
 
 
@@ -158,10 +162,14 @@ def simulate(car: HalfCar, profile: Profile, speed_kmh: float, *, dt: float | No
     3rd ed., section 6.3.
     """
     if not isinstance(car, HalfCar):
-        raise ProfileError(f"car: expected a vehicle.HalfCar, got {type(car).__name__}")
+        raise ProfileError(
+            f"car: expected a vehicle.HalfCar, got {type(car).__name__}",
+            parameter="car",
+        )
     if not isinstance(profile, Profile):
         raise ProfileError(
-            f"profile: expected a roadprofile.Profile, got {type(profile).__name__}"
+            f"profile: expected a roadprofile.Profile, got {type(profile).__name__}",
+            parameter="profile",
         )
     speed = speed_mps(speed_kmh)
     wheelbase = car.wheelbase
@@ -170,7 +178,8 @@ def simulate(car: HalfCar, profile: Profile, speed_kmh: float, *, dt: float | No
     if profile.length < wheelbase or count < 2:
         raise ProfileError(
             f"profile: its length {profile.length:g} m must exceed the wheelbase a1 + a2 = "
-            f"{wheelbase:g} m by at least one output step ({speed * step:g} m)"
+            f"{wheelbase:g} m by at least one output step ({speed * step:g} m)",
+            parameter="profile",
         )
 
     model = car.state_space()

@@ -48,11 +48,16 @@ def _level(road: Any) -> float:
         except ProfileError:
             raise ProfileError(
                 f"road: expected an ISO 8608 class letter "
-                f"{iso8608.CLASS_NAMES[0]}-{iso8608.CLASS_NAMES[-1]}, got {road!r}"
+                f"{iso8608.CLASS_NAMES[0]}-{iso8608.CLASS_NAMES[-1]}, got {road!r}",
+                parameter="road",
             ) from None
     value = float(road)
     if not (math.isfinite(value) and value > 0):
-        raise ProfileError(f"road: expected a positive finite gd_n0 in m^3, got {road!r}")
+        raise ProfileError(
+            f"road: expected a positive finite gd_n0 in m^3, got {road!r}",
+            parameter="road",
+            mentions=("gd_n0",),
+        )
     return value
 
 
@@ -60,7 +65,10 @@ def _waviness(w: Any) -> float:
     if w is None:
         return iso8608.W
     if isinstance(w, bool) or not isinstance(w, numbers.Real) or not math.isfinite(w):
-        raise ProfileError(f"w: expected a finite waviness (2 for ISO 8608), got {w!r}")
+        raise ProfileError(
+            f"w: expected a finite waviness (2 for ISO 8608), got {w!r}",
+            parameter="w",
+        )
     return float(w)
 
 
@@ -99,12 +107,18 @@ def road_psd(road: Any, band: tuple[float, float] = iso8608.BAND, *, w: float | 
     lo, hi = _band(band)
     if isinstance(road, Spectrum):
         if w is not None:
-            raise ProfileError("w: a waviness applies to a class or gd_n0, not to a Spectrum")
+            raise ProfileError(
+                "w: a waviness applies to a class or gd_n0, not to a Spectrum",
+                parameter="w",
+                mentions=("gd_n0",),
+            )
         return _spectrum_psd(road, lo, hi)
     if isinstance(road, bool) or not isinstance(road, str | numbers.Real):
         raise ProfileError(
             "road: expected an ISO 8608 class letter, a gd_n0 [m^3] or a roadprofile.Spectrum, "
-            f"got {type(road).__name__}"
+            f"got {type(road).__name__}",
+            parameter="road",
+            mentions=("gd_n0",),
         )
     gd_n0, waviness = _level(road), _waviness(w)
     return (lambda n: iso8608.model(n, gd_n0, waviness)), (lo, hi)
@@ -115,12 +129,16 @@ def _spectrum_psd(spectrum: Spectrum, lo: float, hi: float):
     keep = (spectrum.n > 0) & (spectrum.gd > 0)
     n, gd = spectrum.n[keep], spectrum.gd[keep]
     if n.size < 2:
-        raise ProfileError("road: expected a Spectrum with at least 2 points n > 0 with Gd > 0")
+        raise ProfileError(
+            "road: expected a Spectrum with at least 2 points n > 0 with Gd > 0",
+            parameter="road",
+        )
     support = (max(lo, float(n[0])), min(hi, float(n[-1])))
     if support[0] >= support[1]:
         raise ProfileError(
             f"band: {lo:g}-{hi:g} cycles/m does not overlap the Spectrum's "
-            f"{n[0]:.4g}-{n[-1]:.4g} cycles/m"
+            f"{n[0]:.4g}-{n[-1]:.4g} cycles/m",
+            parameter="band",
         )
     log_n, log_gd = np.log(n), np.log(gd)
     return (lambda x: np.exp(np.interp(np.log(x), log_n, log_gd))), support
@@ -128,9 +146,15 @@ def _spectrum_psd(spectrum: Spectrum, lo: float, hi: float):
 
 def _points(n_points: Any) -> int:
     if isinstance(n_points, bool) or not isinstance(n_points, numbers.Integral):
-        raise ProfileError(f"n_points: expected an integer >= {_MIN_POINTS}, got {n_points!r}")
+        raise ProfileError(
+            f"n_points: expected an integer >= {_MIN_POINTS}, got {n_points!r}",
+            parameter="n_points",
+        )
     if n_points < _MIN_POINTS:
-        raise ProfileError(f"n_points: expected an integer >= {_MIN_POINTS}, got {n_points!r}")
+        raise ProfileError(
+            f"n_points: expected an integer >= {_MIN_POINTS}, got {n_points!r}",
+            parameter="n_points",
+        )
     return int(n_points)
 
 
@@ -204,7 +228,10 @@ def random_response(
     response of a multi-input system).
     """
     if not isinstance(car, HalfCar):
-        raise ProfileError(f"car: expected a vehicle.HalfCar, got {type(car).__name__}")
+        raise ProfileError(
+            f"car: expected a vehicle.HalfCar, got {type(car).__name__}",
+            parameter="car",
+        )
     speed = speed_mps(speed_kmh)
     gd, (lo, hi) = road_psd(road, band, w=w)
     count = _points(n_points)

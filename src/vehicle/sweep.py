@@ -135,7 +135,8 @@ class Thresholds:
         if self.intervention < self.warning:
             raise ProfileError(
                 f"thresholds: expected intervention >= warning, got intervention="
-                f"{self.intervention:g} < warning={self.warning:g}"
+                f"{self.intervention:g} < warning={self.warning:g}",
+                parameter="thresholds",
             )
         if self.metric not in METRICS:
             raise ProfileError(
@@ -160,16 +161,26 @@ def _speeds(speeds_kmh: Any) -> np.ndarray:
     try:
         speeds = np.array(speeds_kmh, dtype=float, ndmin=1)
     except (TypeError, ValueError):
-        raise ProfileError(f"speeds_kmh: {expected}, got {speeds_kmh!r}") from None
+        raise ProfileError(
+            f"speeds_kmh: {expected}, got {speeds_kmh!r}",
+            parameter="speeds_kmh",
+        ) from None
     if speeds.ndim != 1 or speeds.size == 0:
-        raise ProfileError(f"speeds_kmh: {expected} (a 1-D sequence), got {speeds_kmh!r}")
+        raise ProfileError(
+            f"speeds_kmh: {expected} (a 1-D sequence), got {speeds_kmh!r}",
+            parameter="speeds_kmh",
+        )
     bad = ~(np.isfinite(speeds) & (speeds > 0))
     if bad.any():
         raise ProfileError(
-            f"speeds_kmh: {expected}, got {float(speeds[bad][0]):g} in {speeds_kmh!r}"
+            f"speeds_kmh: {expected}, got {float(speeds[bad][0]):g} in {speeds_kmh!r}",
+            parameter="speeds_kmh",
         )
     if np.unique(speeds).size != speeds.size:
-        raise ProfileError(f"speeds_kmh: {expected}, got repeated speeds in {speeds_kmh!r}")
+        raise ProfileError(
+            f"speeds_kmh: {expected}, got repeated speeds in {speeds_kmh!r}",
+            parameter="speeds_kmh",
+        )
     return speeds
 
 
@@ -193,7 +204,8 @@ def _comfort(response: pd.DataFrame, speed: float):
         return iso2631(response["body_acc_mps2"], 1.0 / response.attrs["dt_s"], weighting="k")
     except ProfileError as exc:
         raise ProfileError(
-            f"profile: at {speed:g} km/h, ISO 2631-1 cannot judge it: {exc}"
+            f"profile: at {speed:g} km/h, ISO 2631-1 cannot judge it: {exc}",
+            parameter="profile",
         ) from None
 
 
@@ -221,30 +233,36 @@ def _tracks(profile: Any) -> dict[str, Profile] | None:
         if len(profile) != 2 or set(keys) != set(TRACKS):
             raise ProfileError(
                 f"profile: expected {expected}, got a dict with the keys {list(profile)}; "
-                "for other channel names pass (profile[left], profile[right])"
+                "for other channel names pass (profile[left], profile[right])",
+                parameter="profile",
             )
         tracks = {name: (f"profile[{keys[name]!r}]", profile[keys[name]]) for name in TRACKS}
     elif isinstance(profile, (tuple, list)):
         if len(profile) != 2:
             kind = type(profile).__name__
             got = f"an empty {kind}" if not profile else f"a {kind} of {len(profile)}"
-            raise ProfileError(f"profile: expected {expected}, got {got}")
+            raise ProfileError(f"profile: expected {expected}, got {got}", parameter="profile")
         pairs = enumerate(zip(TRACKS, profile, strict=True))
         tracks = {name: (f"profile[{k}]", value) for k, (name, value) in pairs}
     else:
-        raise ProfileError(f"profile: expected {expected}, got {type(profile).__name__}")
+        raise ProfileError(
+            f"profile: expected {expected}, got {type(profile).__name__}",
+            parameter="profile",
+        )
     tracks = {name: _checked_track(value, where) for name, (where, value) in tracks.items()}
     left, right = tracks["left"], tracks["right"]
     if not math.isclose(left.dx, right.dx, rel_tol=1e-9):
         raise ProfileError(
             f"profile: the tracks differ in spacing (left {left.dx:g} m, right {right.dx:g} "
-            "m); resample one onto the other's (Profile.resample)"
+            "m); resample one onto the other's (Profile.resample)",
+            parameter="profile",
         )
     if left.n != right.n or abs(left.start - right.start) > 1e-6 * left.dx:
         raise ProfileError(
             f"profile: the tracks cover different stretches (left {left.start:g}-"
             f"{left.end:g} m, right {right.start:g}-{right.end:g} m); cut both to one "
-            "(Profile.segment)"
+            "(Profile.segment)",
+            parameter="profile",
         )
     return tracks
 
@@ -340,13 +358,17 @@ def sweep(
     Interaction*, Swets & Zeitlinger (1999), chapter 9 (DLC = RMS dynamic / static load).
     """
     if not isinstance(car, HalfCar):
-        raise ProfileError(f"car: expected a vehicle.HalfCar, got {type(car).__name__}")
+        raise ProfileError(
+            f"car: expected a vehicle.HalfCar, got {type(car).__name__}",
+            parameter="car",
+        )
     speeds = _speeds(speeds_kmh)
     if thresholds is None:
         thresholds = Thresholds()
     elif not isinstance(thresholds, Thresholds):
         raise ProfileError(
-            f"thresholds: expected a vehicle.sweep.Thresholds, got {type(thresholds).__name__}"
+            f"thresholds: expected a vehicle.sweep.Thresholds, got {type(thresholds).__name__}",
+            parameter="thresholds",
         )
     tracks = _tracks(profile)
     if tracks is None:

@@ -173,7 +173,7 @@ def read(
         try:
             return read_profile(source, label, name, format, options, dx, checks, is_stream(path))
         except ProfileError as exc:
-            named = named_error(str(exc), str(label))
+            named = named_error(str(exc), str(label), exc)
             if named is None:
                 raise
             raise named from exc
@@ -237,7 +237,7 @@ def read_channels(
         try:
             return read_all_channels(source, label, stem, format, units, dx, checks, stream)
         except ProfileError as exc:
-            named = named_error(str(exc), str(label))
+            named = named_error(str(exc), str(label), exc)
             if named is None:
                 raise
             raise named from exc
@@ -348,6 +348,7 @@ def read_passes(
         listing = ", ".join(f"{path.name}: dx={p.dx:g} m" for path, p in pairs)
         raise ProfileError(
             f"passes differ in spacing ({listing}); expected one spacing, or pass dx= to "
-            f"resample every pass onto it"
+            f"resample every pass onto it",
+            mentions=("dx",),
         )
     return passes

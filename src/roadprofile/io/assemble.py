@@ -361,7 +361,9 @@ def check_missing(missing: Any) -> tuple[float, ...]:
     if len(numbers) != len(values) or not all(np.isfinite(numbers)):
         raise ProfileError(
             f"missing: expected finite numbers (sentinel elevations in the file's unit, e.g. "
-            f"missing=(-9999,)), got {missing!r}"
+            f"missing=(-9999,)), got {missing!r}",
+            parameter="missing",
+            mentions=("missing",),
         )
     return numbers
 
@@ -428,7 +430,8 @@ def _fill_gaps(x, z, lines, *, path, gaps, history, max_gap=MAX_GAP):
     if gaps == "error":
         raise ProfileError(
             f"{path}: {first}: missing or non-finite elevation ({count} row(s) in all); "
-            f"expected a number in every row, or pass gaps='interpolate' to fill gaps linearly"
+            f"expected a number in every row, or pass gaps='interpolate' to fill gaps linearly",
+            mentions=("gaps",),
         )
     good = np.flatnonzero(~missing)
     if good.size < 2:
@@ -457,7 +460,8 @@ def _fill_gaps(x, z, lines, *, path, gaps, history, max_gap=MAX_GAP):
             f"of {lengths[k]:.4g} m from {x[a]:g} to {x[b]:g} m, longer than max_gap="
             f"{max_gap:g} m ({too_long.size} such gap(s)); expected shorter dropouts, or pass "
             f"a larger max_gap= to fill them (linearly: detail shorter than about twice the "
-            f"gap is lost)"
+            f"gap is lost)",
+            mentions=("max_gap",),
         )
     z[missing] = np.interp(x[missing], x[~missing], z[~missing])
     longest = int(np.argmax(lengths))
@@ -496,7 +500,8 @@ def _grid_of(x, lines, *, path, dx, hint):
         f"{path}: irregular spacing: steps of {steps.min():g} to {steps.max():g} m; the worst, "
         f"{steps[worst]:g} m, is from {lines[worst]} to {lines[worst + 1]} "
         f"(a regular grid would step {step:g} m); pass dx= (e.g. dx={np.median(steps):.3g}) "
-        f"to resample linearly onto a regular grid"
+        f"to resample linearly onto a regular grid",
+        mentions=("dx",),
     )
 
 
@@ -525,12 +530,14 @@ def _resample(x, z, dx, path, history, *, regular_step):
             f"{path}: resampling the {span:g} m of {x.size} samples onto dx={dx:g} m would "
             f"make {samples:.3g} samples; at most {limit} are made ({MAX_UPSAMPLING} per "
             f"sample read, at least {MIN_RESAMPLED}, at most {MAX_SAMPLES:.0e}): pass a larger "
-            f"dx= or check the distances in the file"
+            f"dx= or check the distances in the file",
+            mentions=("dx",),
         )
     count = int(np.floor(span / dx + 1e-9)) + 1
     if count < 2:
         raise ProfileError(
-            f"dx: {dx:g} m leaves fewer than 2 samples over the {x[-1] - x[0]:g} m of {path}"
+            f"dx: {dx:g} m leaves fewer than 2 samples over the {x[-1] - x[0]:g} m of {path}",
+            parameter="dx",
         )
     grid = x[0] + dx * np.arange(count)
     source = (

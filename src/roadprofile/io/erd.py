@@ -399,20 +399,30 @@ def _pick_channel(path: Path, channel: Any, names: list[str], long_names) -> int
             return 0
         raise ProfileError(
             f"{path}: {len(names)} channels ({channels}); pass channel= (a name or 0-based "
-            f"index) to choose one"
+            f"index) to choose one",
+            mentions=("channel",),
         )
     if isinstance(channel, (int, np.integer)) and not isinstance(channel, bool):
         if 0 <= int(channel) < len(names):
             return int(channel)
-        raise ProfileError(f"channel: {channel} is not a channel of {path}; expected {channels}")
+        raise ProfileError(
+            f"channel: {channel} is not a channel of {path}; expected {channels}",
+            parameter="channel",
+        )
     if isinstance(channel, str):
         wanted = channel.strip().lower()
         for labels in (names, long_names or []):
             for i, label in enumerate(labels):
                 if label.strip().lower() == wanted:
                     return i
-        raise ProfileError(f"channel: no channel {channel!r} in {path}; expected {channels}")
-    raise ProfileError(f"channel: expected a channel name or index, got {channel!r}")
+        raise ProfileError(
+            f"channel: no channel {channel!r} in {path}; expected {channels}",
+            parameter="channel",
+        )
+    raise ProfileError(
+        f"channel: expected a channel name or index, got {channel!r}",
+        parameter="channel",
+    )
 
 
 def _start(path: Path, value: str | None, notes: list[str]) -> float:
@@ -447,7 +457,8 @@ def write(profiles: Sequence[Profile]) -> Iterator[str]:
         if (other.n, other.dx, other.start) != (first.n, first.dx, first.start):
             raise ProfileError(
                 f"profile: the channels of an ERD file share one grid; {first!r} and {other!r} "
-                f"differ in n, dx or start"
+                f"differ in n, dx or start",
+                parameter="profile",
             )
     nchan = len(profiles)
     # a wheel track (rp.synthesize_tracks) is named for its side, as field files name them

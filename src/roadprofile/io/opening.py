@@ -134,7 +134,7 @@ def pass_files(source: Any) -> list[Path]:
         return [root]
     files = [Path(p) for p in source]
     if not files:
-        raise ProfileError("paths_or_directory: no files given")
+        raise ProfileError("paths_or_directory: no files given", parameter="paths_or_directory")
     return files
 
 

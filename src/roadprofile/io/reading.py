@@ -37,7 +37,7 @@ def read_all_channels(source, label, stem, format, units, dx, checks, stream):
         try:
             profile = read_profile(source, label, stem, fmt.name, options, dx, checks, stream)
         except ProfileError as exc:
-            raise ProfileError(f"channel {key!r}: {exc}") from exc
+            raise ProfileError(f"channel {key!r}: {exc}", mentions=exc.mentions) from exc
         key = key or str(profile.meta.get("channel", "elevation"))
         profiles[key] = profile.derive(
             step=f"channel {key!r} of {label.name}",
@@ -50,9 +50,12 @@ def read_all_channels(source, label, stem, format, units, dx, checks, stream):
 def fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dict[str, Any]:
     """The checked `gaps`, `max_gap`, `missing` and `implausible` options of `read`."""
     if gaps not in GAPS:
-        raise ProfileError(f"gaps: expected one of {GAPS}, got {gaps!r}")
+        raise ProfileError(f"gaps: expected one of {GAPS}, got {gaps!r}", parameter="gaps")
     if implausible not in IMPLAUSIBLE:
-        raise ProfileError(f"implausible: expected one of {IMPLAUSIBLE}, got {implausible!r}")
+        raise ProfileError(
+            f"implausible: expected one of {IMPLAUSIBLE}, got {implausible!r}",
+            parameter="implausible",
+        )
     try:
         limit = float(max_gap)
     except (TypeError, ValueError):
@@ -60,7 +63,8 @@ def fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dic
     if isinstance(max_gap, bool) or not limit > 0:  # also NaN
         raise ProfileError(
             f"max_gap: expected the longest gap to fill, a positive length in metres (inf for "
-            f"any), got {max_gap!r}"
+            f"any), got {max_gap!r}",
+            parameter="max_gap",
         )
     return {
         "gaps": gaps,
@@ -103,11 +107,15 @@ def _on_one_grid(profiles: dict[str, Profile]) -> dict[str, Profile]:
     return result
 
 
-def named_error(message: str, where: str) -> ProfileError | None:
+def named_error(
+    message: str, where: str, of: ProfileError | None = None
+) -> ProfileError | None:
     """The error of `message`, short and naming the file `where`; None if it is already.
 
-    A message about a parameter keeps the parameter's name first.
+    A message about a parameter keeps the parameter's name first. The error keeps the
+    `ProfileError.parameter` and `ProfileError.mentions` of `of`, the error of `message`.
     """
+    keep = {"parameter": of.parameter, "mentions": of.mentions} if of is not None else {}
     long = len(message) > _MESSAGE_CHARS + len(where)
     if where in message and not long:
         return None
@@ -116,10 +124,10 @@ def named_error(message: str, where: str) -> ProfileError | None:
         cut = len(message) - 2 * half
         message = f"{message[:half]} [... {cut} characters ...] {message[-half:]}"
     if where in message:
-        return ProfileError(message)
+        return ProfileError(message, **keep)
     if message.split(":", 1)[0] in _PARAMETERS:
-        return ProfileError(f"{message} (reading {where})")
-    return ProfileError(f"{where}: {message}")
+        return ProfileError(f"{message} (reading {where})", **keep)
+    return ProfileError(f"{where}: {message}", **keep)
 
 
 def read_profile(source, path, name, format, options, dx, checks, stream) -> Profile:

@@ -32,7 +32,10 @@ def names() -> str:
 def by_name(format: str) -> Format:
     fmt = FORMATS.get(str(format).lower())
     if fmt is None:
-        raise ProfileError(f"format: unknown format {format!r}; expected one of {names()}")
+        raise ProfileError(
+            f"format: unknown format {format!r}; expected one of {names()}",
+            parameter="format",
+        )
     return fmt
 
 
@@ -52,7 +55,8 @@ def format_for_reading(
     if fmt is None:
         where = "the content or the suffix" if suffix else "the content"
         raise ProfileError(
-            f"{path}: cannot tell the format from {where}; pass format= (one of {names()})"
+            f"{path}: cannot tell the format from {where}; pass format= (one of {names()})",
+            mentions=("format",),
         )
     return fmt
 
@@ -62,8 +66,12 @@ def format_for_writing(path: Path, format: str | None) -> Format:
     if fmt is None:
         raise ProfileError(
             f"{path}: cannot tell the format from the suffix {path.suffix!r}; pass format= "
-            f"(one of {names()})"
+            f"(one of {names()})",
+            mentions=("format",),
         )
     if fmt.writer is None:
-        raise ProfileError(f"format: {fmt.name} files can be read but not written")
+        raise ProfileError(
+            f"format: {fmt.name} files can be read but not written",
+            parameter="format",
+        )
     return fmt

@@ -90,7 +90,8 @@ def split_units(units: Any) -> tuple[str | None, str | None]:
         extra = set(units) - {"distance", "elevation"}
         if extra:
             raise ProfileError(
-                f"units: unknown key(s) {sorted(extra)}; expected 'distance', 'elevation'"
+                f"units: unknown key(s) {sorted(extra)}; expected 'distance', 'elevation'",
+                parameter="units",
             )
         pair = (units.get("distance"), units.get("elevation"))
     elif isinstance(units, Sequence) and len(units) == 2:
@@ -98,12 +99,13 @@ def split_units(units: Any) -> tuple[str | None, str | None]:
     else:
         raise ProfileError(
             f"units: expected a unit name (elevation), a (distance, elevation) pair or a "
-            f"mapping, got {units!r}"
+            f"mapping, got {units!r}",
+            parameter="units",
         )
     for unit in pair:
         if unit is not None:
             if not isinstance(unit, str):
-                raise ProfileError(f"units: expected unit names, got {unit!r}")
+                raise ProfileError(f"units: expected unit names, got {unit!r}", parameter="units")
             unit_factor(unit, "units")
     return pair
 
@@ -121,7 +123,8 @@ def resolve_unit(
         if given is not None and unit_factor(given, "units") != factor:
             raise ProfileError(
                 f"{where}: units={given!r} contradicts the {what} unit {clip(declared)!r} "
-                f"the file declares; leave units= out or correct the file"
+                f"the file declares; leave units= out or correct the file",
+                mentions=("units",),
             )
         return factor, canonical(declared)
     if given is not None:

@@ -32,16 +32,24 @@ def write_profiles(
     writer's `options`."""
     stream = None if isinstance(path, (str, bytes, os.PathLike)) else path
     if stream is not None and not callable(getattr(stream, "write", None)):
-        raise ProfileError(f"path: expected a file name or an open stream, got {path!r}")
+        raise ProfileError(
+            f"path: expected a file name or an open stream, got {path!r}",
+            parameter="path",
+        )
     if stream is not None and format is None:
         raise ProfileError(
             f"format: required when writing to a stream ({stream_name(stream)}); pass "
-            f"format= (one of {names()})"
+            f"format= (one of {names()})",
+            parameter="format",
+            mentions=("format",),
         )
     target = stream_name(stream) if stream is not None else Path(os.fsdecode(path))
     profiles = [profile] if isinstance(profile, Profile) else list(profile)
     if not profiles or not all(isinstance(p, Profile) for p in profiles):
-        raise ProfileError(f"profile: expected a Profile or a sequence of them, got {profile!r}")
+        raise ProfileError(
+            f"profile: expected a Profile or a sequence of them, got {profile!r}",
+            parameter="profile",
+        )
     fmt = format_for_writing(Path(target), format)
     implied = fmt.suffix_options.get(Path(target).suffix.lower(), {}) if stream is None else {}
     options = {**implied, **options}

@@ -165,14 +165,20 @@ def _check_runs(runs: Any, min_runs: int) -> list[Profile]:
         runs = list(runs)
     except TypeError as exc:
         raise ProfileError(
-            f"runs: expected a sequence of Profiles, got {type(runs).__name__}"
+            f"runs: expected a sequence of Profiles, got {type(runs).__name__}",
+            parameter="runs",
         ) from exc
     for i, run in enumerate(runs):
         if not isinstance(run, Profile):
-            raise ProfileError(f"runs: item {i} is a {type(run).__name__}, expected a Profile")
+            raise ProfileError(
+                f"runs: item {i} is a {type(run).__name__}, expected a Profile",
+                parameter="runs",
+            )
     if len(runs) < min_runs:
         raise ProfileError(
-            f"runs: expected at least min_runs={min_runs} repeat runs, got {len(runs)}"
+            f"runs: expected at least min_runs={min_runs} repeat runs, got {len(runs)}",
+            parameter="runs",
+            mentions=("min_runs",),
         )
     for i, run in enumerate(runs[1:], start=1):
         _check_spacing(run, runs[0], f"runs: run {i}", "run 0")
@@ -189,7 +195,10 @@ def _check_spacing(profile: Profile, ref: Profile, what: str, ref_what: str) -> 
 
 def _check_min_runs(min_runs: Any) -> int:
     if isinstance(min_runs, bool) or not isinstance(min_runs, (int, np.integer)) or min_runs < 2:
-        raise ProfileError(f"min_runs: expected a whole number of runs >= 2, got {min_runs!r}")
+        raise ProfileError(
+            f"min_runs: expected a whole number of runs >= 2, got {min_runs!r}",
+            parameter="min_runs",
+        )
     return int(min_runs)
 
 
@@ -198,7 +207,8 @@ def _check_min_overlap(min_overlap: Any) -> float:
     if value < INIT_LENGTH_M:
         raise ProfileError(
             f"min_overlap: expected at least {INIT_LENGTH_M:g} m (the IRI filter's "
-            f"initialisation length), got {min_overlap!r}"
+            f"initialisation length), got {min_overlap!r}",
+            parameter="min_overlap",
         )
     return value
 
@@ -207,7 +217,7 @@ def _check_score(value: Any, name: str) -> float:
     """A correlation threshold in (0, 1]."""
     number = _number(value)
     if not 0 < number <= 1:
-        raise ProfileError(f"{name}: expected a score in (0, 1], got {value!r}")
+        raise ProfileError(f"{name}: expected a score in (0, 1], got {value!r}", parameter=name)
     return number
 
 
@@ -217,7 +227,10 @@ def _check_fraction(value: Any, name: str) -> float | None:
         return None
     number = _number(value)
     if not (math.isfinite(number) and number > 0):
-        raise ProfileError(f"{name}: expected a fraction > 0 (0.05 is 5 %) or None, got {value!r}")
+        raise ProfileError(
+            f"{name}: expected a fraction > 0 (0.05 is 5 %) or None, got {value!r}",
+            parameter=name,
+        )
     return number
 
 
@@ -232,7 +245,10 @@ def _number(value: Any) -> float:
 
 def _check_aggregate(aggregate: Any) -> str:
     if aggregate not in _AGGREGATES:
-        raise ProfileError(f"aggregate: expected one of {AGGREGATES}, got {aggregate!r}")
+        raise ProfileError(
+            f"aggregate: expected one of {AGGREGATES}, got {aggregate!r}",
+            parameter="aggregate",
+        )
     return aggregate
 
 
@@ -250,7 +266,8 @@ def _check_recorded_overlap(
             f"{labels[0] if labels[0] == 'reference' else 'runs'}: "
             f"{' and '.join(labels) if len(labels) == 2 else 'the runs'} cannot overlap "
             f"over min_overlap={min_overlap:g} m within max_shift=±{max_shift:g} m ({spans}); "
-            "expected runs over the same section"
+            "expected runs over the same section",
+            mentions=("max_shift", "min_overlap"),
         )
 
 
@@ -261,7 +278,9 @@ def _check_pair_overlaps(table: pd.DataFrame, min_overlap: float, what: str) -> 
         raise ProfileError(
             f"runs: {what(row)} overlap over only {row['overlap_m']:g} m once synchronised; "
             f"expected at least min_overlap={min_overlap:g} m for the IRI-filtered "
-            "cross-correlation"
+            "cross-correlation",
+            parameter="runs",
+            mentions=("min_overlap",),
         )
 
 
@@ -435,7 +454,8 @@ def certify(
     if reference is not None:
         if not isinstance(reference, Profile):
             raise ProfileError(
-                f"reference: expected a Profile or None, got {type(reference).__name__}"
+                f"reference: expected a Profile or None, got {type(reference).__name__}",
+                parameter="reference",
             )
         _check_spacing(reference, runs[0], "reference", "run 0")
 

@@ -43,7 +43,8 @@ def _window(profile: Profile, base_length, n_slopes: int, k: int) -> int:
         raise ProfileError(
             f"base_length: expected at least {MIN_WINDOW_SAMPLES} samples "
             f"({MIN_WINDOW_SAMPLES * profile.dx:g} m at dx = {profile.dx:g} m), "
-            f"got {base_length!r}"
+            f"got {base_length!r}",
+            parameter="base_length",
         )
     if m > n_slopes:
         # the 250 mm average shortens the record only when it spans more than one sample
@@ -55,7 +56,8 @@ def _window(profile: Profile, base_length, n_slopes: int, k: int) -> int:
         )
         raise ProfileError(
             f"base_length: {length:g} m is longer than the profile's IRI record of "
-            f"{n_slopes * profile.dx:g} m{less}; expected at most that"
+            f"{n_slopes * profile.dx:g} m{less}; expected at most that",
+            parameter="base_length",
         )
     return m
 
@@ -163,19 +165,29 @@ def parse_threshold(threshold) -> float:
     if isinstance(threshold, str):
         match = re.fullmatch(r"\s*([-+0-9.eE]+)\s*([A-Za-z/]+)\s*", threshold)
         if match is None:
-            raise ProfileError(f"threshold: expected '<value> <unit>' ({hint}), got {threshold!r}")
+            raise ProfileError(
+                f"threshold: expected '<value> <unit>' ({hint}), got {threshold!r}",
+                parameter="threshold",
+            )
         value, unit = match.groups()
     elif isinstance(threshold, tuple) and len(threshold) == 2:
         value, unit = threshold
     elif isinstance(threshold, (int, float, np.number)) and not isinstance(threshold, bool):
         raise ProfileError(
-            f"threshold: {threshold!r} has no unit (m/km or in/mi differ 63-fold); {hint}"
+            f"threshold: {threshold!r} has no unit (m/km or in/mi differ 63-fold); {hint}",
+            parameter="threshold",
         )
     else:
-        raise ProfileError(f"threshold: expected a value with a unit ({hint}), got {threshold!r}")
+        raise ProfileError(
+            f"threshold: expected a value with a unit ({hint}), got {threshold!r}",
+            parameter="threshold",
+        )
     key = str(unit).strip().lower()
     if key not in THRESHOLD_UNITS:
-        raise ProfileError(f"threshold: unit {unit!r} unknown; expected one of {units}")
+        raise ProfileError(
+            f"threshold: unit {unit!r} unknown; expected one of {units}",
+            parameter="threshold",
+        )
     return positive(value, "threshold", f"roughness in {key}") * THRESHOLD_UNITS[key]
 
 

@@ -82,7 +82,10 @@ class ProfileIndex:
 def _wheels(wheels) -> np.ndarray:
     if isinstance(wheels, str):
         if wheels not in FRAMES:
-            raise ProfileError(f"wheels: expected one of {', '.join(FRAMES)}, got {wheels!r}")
+            raise ProfileError(
+                f"wheels: expected one of {', '.join(FRAMES)}, got {wheels!r}",
+                parameter="wheels",
+            )
         return np.asarray(FRAMES[wheels])
     try:
         positions = np.asarray(wheels, dtype=float).ravel()
@@ -91,7 +94,8 @@ def _wheels(wheels) -> np.ndarray:
     if positions.size < 2 or not np.all(np.isfinite(positions)) or np.ptp(positions) <= 0:
         raise ProfileError(
             f"wheels: expected a frame name or at least two support-wheel positions [m] "
-            f"relative to the recorder wheel, got {wheels!r}"
+            f"relative to the recorder wheel, got {wheels!r}",
+            parameter="wheels",
         )
     return positions
 
@@ -130,7 +134,8 @@ def trace(profile: Profile, *, wheels="california") -> Profile:
     if keep.sum() < 2:
         raise ProfileError(
             f"profile: {profile.length:g} m long; the profilograph frame spans "
-            f"{back + ahead:g} m and needs a profile longer than that"
+            f"{back + ahead:g} m and needs a profile longer than that",
+            parameter="profile",
         )
     xc = x[keep]
     z = profile.elevation
@@ -151,7 +156,10 @@ def _length(value, name: str, *, zero: bool = False) -> float:
         number = math.nan
     if not math.isfinite(number) or number < 0 or (number == 0 and not zero):
         what = ">= 0" if zero else "> 0"
-        raise ProfileError(f"{name}: expected a finite length {what} in metres, got {value!r}")
+        raise ProfileError(
+            f"{name}: expected a finite length {what} in metres, got {value!r}",
+            parameter=name,
+        )
     return number
 
 
@@ -264,7 +272,8 @@ def profile_index(
         if seg < profile.dx or seg > profile.length + 1e-9:
             raise ProfileError(
                 f"segment_length: expected {profile.dx:g} to {profile.length:g} m (the profile's "
-                f"length), got {segment_length!r}"
+                f"length), got {segment_length!r}",
+                parameter="segment_length",
             )
     tr = trace(profile, wheels=wheels)
     t, x = tr.elevation, tr.distance

@@ -76,10 +76,16 @@ def parameters(car: Mapping[str, float]) -> tuple[float, float, float, float]:
     given = dict(car)
     unknown = sorted(set(given) - set(CAR_KEYS))
     if unknown:
-        raise ProfileError(f"car: unknown parameter(s) {', '.join(unknown)}; expected {CAR_KEYS}")
+        raise ProfileError(
+            f"car: unknown parameter(s) {', '.join(unknown)}; expected {CAR_KEYS}",
+            parameter="car",
+        )
     missing = [key for key in CAR_KEYS if key not in given]
     if missing:
-        raise ProfileError(f"car: missing parameter(s) {', '.join(missing)}; expected {CAR_KEYS}")
+        raise ProfileError(
+            f"car: missing parameter(s) {', '.join(missing)}; expected {CAR_KEYS}",
+            parameter="car",
+        )
     return tuple(positive(given[key], f"car[{key!r}]", "number") for key in CAR_KEYS)
 
 
@@ -314,12 +320,14 @@ def segment_means(profile: Profile, values: np.ndarray, k: int, segment_length):
         length = float(segment_length)
     except (TypeError, ValueError) as exc:
         raise ProfileError(
-            f"segment_length: expected a length in metres, got {segment_length!r}"
+            f"segment_length: expected a length in metres, got {segment_length!r}",
+            parameter="segment_length",
         ) from exc
     if not np.isfinite(length) or length < profile.dx:
         raise ProfileError(
             f"segment_length: expected a finite length of at least dx = {profile.dx:g} m, "
-            f"got {segment_length!r}"
+            f"got {segment_length!r}",
+            parameter="segment_length",
         )
     centre = np.arange(values.size) + 0.5 * k  # [samples from start]
     index = np.floor(centre * profile.dx / length + 1e-9).astype(np.intp)

@@ -208,6 +208,8 @@ def _per_segment(profile: Profile, squared: np.ndarray, k: int, segment_length):
     if isinstance(length, (int, float)) and length > profile.length + 1e-9:
         raise ProfileError(
             f"segment_length: {length:g} m is longer than the profile ({profile.length:g} m); "
-            "omit segment_length for the overall Ride Number"
+            "omit segment_length for the overall Ride Number",
+            parameter="segment_length",
+            mentions=("segment_length",),
         )
     return quartercar.segment_means(profile, squared, k, segment_length)

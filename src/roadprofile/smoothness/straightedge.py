@@ -171,12 +171,16 @@ def base_samples(length, dx: float, name: str) -> int:
     except (TypeError, ValueError):
         value = math.nan
     if not math.isfinite(value) or value <= 0:
-        raise ProfileError(f"{name}: expected a positive length in metres, got {length!r}")
+        raise ProfileError(
+            f"{name}: expected a positive length in metres, got {length!r}",
+            parameter=name,
+        )
     m = whole_samples(value, dx)
     if m < MIN_SAMPLES:
         raise ProfileError(
             f"{name}: {value:g} m spans {m} sample interval(s) of dx = {dx:g} m; expected at "
-            f"least {MIN_SAMPLES} (a longer {name} or a finer profile)"
+            f"least {MIN_SAMPLES} (a longer {name} or a finer profile)",
+            parameter=name,
         )
     return m
 
@@ -250,18 +254,25 @@ def straightedge(
     profile = checked_profile(profile)
     units = unitsystem.check_units(units)
     if method not in _METHODS:
-        raise ProfileError(f"method: expected one of {', '.join(METHODS)}, got {method!r}")
+        raise ProfileError(
+            f"method: expected one of {', '.join(METHODS)}, got {method!r}",
+            parameter="method",
+        )
     try:
         tol = float(tolerance)
     except (TypeError, ValueError):
         tol = math.nan
     if not math.isfinite(tol) or tol < 0:
-        raise ProfileError(f"tolerance: expected a gap >= 0 in metres, got {tolerance!r}")
+        raise ProfileError(
+            f"tolerance: expected a gap >= 0 in metres, got {tolerance!r}",
+            parameter="tolerance",
+        )
     m = base_samples(length, profile.dx, "length")
     if m > profile.n - 1:
         raise ProfileError(
             f"length: the straightedge ({m * profile.dx:g} m) is longer than the profile "
-            f"({profile.length:g} m)"
+            f"({profile.length:g} m)",
+            parameter="length",
         )
     window, point = gaps_under(profile.elevation, m, method)
     centre = profile.start + (np.arange(window.size) + 0.5 * m) * profile.dx

@@ -61,7 +61,8 @@ class Completed:
         if not isinstance(executor, Executor) and not hasattr(executor, "submit"):
             raise ProfileError(
                 f"executor: expected a concurrent.futures.Executor or a distributed.Client, "
-                f"got {type(executor).__name__}"
+                f"got {type(executor).__name__}",
+                parameter="executor",
             )
         # a few files per task: one round trip to a worker for several files keeps the
         # scheduling and transfer cost (a dask cluster's above all) small beside the work
@@ -90,7 +91,8 @@ def check_workers(workers) -> int | None:
         return None
     if isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1:
         raise ProfileError(
-            f"workers: expected a whole number of processes of at least 1, got {workers!r}"
+            f"workers: expected a whole number of processes of at least 1, got {workers!r}",
+            parameter="workers",
         )
     return int(workers)
 
@@ -128,12 +130,14 @@ def connect(address: str, *, timeout: float = SCHEDULER_TIMEOUT_S):
     except ImportError as exc:
         raise ProfileError(
             f"scheduler: a dask cluster needs dask.distributed (pip install "
-            f"'roadprofile-lab[dask]'): {exc}"
+            f"'roadprofile-lab[dask]'): {exc}",
+            parameter="scheduler",
         ) from exc
     try:
         return Client(address, timeout=f"{timeout:g}s")
     except (OSError, TimeoutError, ValueError) as exc:
         raise ProfileError(
             f"scheduler: cannot reach the dask scheduler at {address} within {timeout:g} s "
-            f"({type(exc).__name__}: {exc}); is `dask scheduler` running there?"
+            f"({type(exc).__name__}: {exc}); is `dask scheduler` running there?",
+            parameter="scheduler",
         ) from exc

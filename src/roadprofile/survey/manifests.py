@@ -32,7 +32,7 @@ def jobs(sources) -> list[dict]:
     """
     items = [sources] if isinstance(sources, (str, os.PathLike)) else list(sources)
     if not items:
-        raise ProfileError("sources: no files given")
+        raise ProfileError("sources: no files given", parameter="sources")
     found = []
     for item in items:
         found += _expand(item)

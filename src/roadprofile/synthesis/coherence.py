@@ -32,7 +32,7 @@ AMMON_SURFACES: dict[str, tuple[float, float, float, float]] = {
 def _frequencies(n: Any) -> np.ndarray:
     n = np.asarray(n, dtype=np.float64)
     if not np.all(np.isfinite(n)) or np.any(n < 0):
-        raise ProfileError("n: expected spatial frequencies >= 0 in cycles/m")
+        raise ProfileError("n: expected spatial frequencies >= 0 in cycles/m", parameter="n")
     return n
 
 
@@ -77,10 +77,11 @@ def isotropic(n: Any, track_width: float, w: float = 2.0) -> np.ndarray:
     try:
         w = float(w)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"w: expected a number, got {w!r}") from exc
+        raise ProfileError(f"w: expected a number, got {w!r}", parameter="w") from exc
     if not (np.isfinite(w) and w > 0):
         raise ProfileError(
-            f"w: the isotropic coherence needs a PSD falling with n (w > 0), got {w!r}"
+            f"w: the isotropic coherence needs a PSD falling with n (w > 0), got {w!r}",
+            parameter="w",
         )
     nu = 0.5 * w
     z = 2.0 * np.pi * n * track_width
@@ -137,7 +138,10 @@ def ammon(
     n = _frequencies(n)
     track_width = positive(track_width, "track_width", "distance between the tracks in metres")
     if surface not in AMMON_SURFACES:
-        raise ProfileError(f"surface: expected one of {tuple(AMMON_SURFACES)}, got {surface!r}")
+        raise ProfileError(
+            f"surface: expected one of {tuple(AMMON_SURFACES)}, got {surface!r}",
+            parameter="surface",
+        )
     given = {"omega_p": omega_p, "p": p, "w": w, "a": a}
     constants = dict(zip(given, AMMON_SURFACES[surface], strict=True))
     for name, value in given.items():
@@ -160,14 +164,16 @@ def checked(values: Any, n: np.ndarray) -> np.ndarray:
         gamma = np.broadcast_to(np.asarray(values, dtype=np.float64), n.shape)
     except (TypeError, ValueError) as exc:
         raise ProfileError(
-            f"coherence: expected numbers in [0, 1], one per frequency ({n.size}), got {values!r}"
+            f"coherence: expected numbers in [0, 1], one per frequency ({n.size}), got {values!r}",
+            parameter="coherence",
         ) from exc
     bad = ~np.isfinite(gamma) | (gamma < 0) | (gamma > 1)
     if np.any(bad):
         first = int(np.argmax(bad))
         raise ProfileError(
             f"coherence: expected values in [0, 1], got {gamma[first]!r} at "
-            f"n = {n[first]:.4g} cycles/m ({int(bad.sum())} of {n.size} frequencies outside)"
+            f"n = {n[first]:.4g} cycles/m ({int(bad.sum())} of {n.size} frequencies outside)",
+            parameter="coherence",
         )
     return np.array(gamma)
 

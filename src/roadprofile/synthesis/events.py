@@ -80,7 +80,7 @@ def _number(value: Any, name: str, quantity: str) -> float:
     except (TypeError, ValueError):
         number = math.nan
     if isinstance(value, bool) or not math.isfinite(number):
-        raise ProfileError(f"{name}: expected a finite {quantity}, got {value!r}")
+        raise ProfileError(f"{name}: expected a finite {quantity}, got {value!r}", parameter=name)
     return number
 
 
@@ -88,21 +88,27 @@ def _height(shape: str, value: Any, length: float) -> float:
     height = _number(value, "height", "height in metres (up positive)")
     sign = SHAPES[shape].sign
     if height == 0:
-        raise ProfileError(f"height: expected a non-zero height in metres for a {shape}, got 0")
+        raise ProfileError(
+            f"height: expected a non-zero height in metres for a {shape}, got 0",
+            parameter="height",
+        )
     if sign < 0 and height > 0:
         raise ProfileError(
             f"height: a pothole goes down: expected a negative height in metres (its bottom "
-            f"relative to the road; 30 mm deep is -0.03), got {height:g}"
+            f"relative to the road; 30 mm deep is -0.03), got {height:g}",
+            parameter="height",
         )
     if sign > 0 and height < 0:
         raise ProfileError(
             f"height: a {shape} rises: expected a positive height in metres, got {height:g} "
-            "(for a dip, use a haversine or a pothole)"
+            "(for a dip, use a haversine or a pothole)",
+            parameter="height",
         )
     if shape == "speed_hump" and height > 0.5 * length:
         raise ProfileError(
             f"height: a circular-arc hump rises at most half its length ({0.5 * length:g} m), "
-            f"got {height:g} m"
+            f"got {height:g} m",
+            parameter="height",
         )
     return height
 
@@ -187,7 +193,10 @@ def add_event(profile: Profile, shape: str, *, at: float, height: float, length:
     """
     profile = checked_profile(profile)
     if shape not in SHAPES:
-        raise ProfileError(f"shape: expected one of {', '.join(SHAPES)}, got {shape!r}")
+        raise ProfileError(
+            f"shape: expected one of {', '.join(SHAPES)}, got {shape!r}",
+            parameter="shape",
+        )
     at = _number(at, "at", "distance in metres")
     length = positive(length, "length", "length in metres")
     height = _height(shape, height, length)
@@ -196,7 +205,8 @@ def add_event(profile: Profile, shape: str, *, at: float, height: float, length:
     if not spec.lasting and length < _MIN_SPACINGS * dx * (1 - _ON_SAMPLE):
         raise ProfileError(
             f"length: a {shape} of {length:g} m is shorter than {_MIN_SPACINGS} sample "
-            f"spacings of {dx:g} m and would not show on the profile; resample it finer first"
+            f"spacings of {dx:g} m and would not show on the profile; resample it finer first",
+            parameter="length",
         )
     first, last = at - 0.5 * length, at + 0.5 * length
     slack = _ON_SAMPLE * dx

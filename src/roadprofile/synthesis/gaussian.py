@@ -149,13 +149,17 @@ def synthesize(
     System Dynamics 50(5), 725-747 (2012) (the Laplace moving average).
     """
     if method not in METHODS:
-        raise ProfileError(f"method: expected one of {tuple(METHODS)}, got {method!r}")
+        raise ProfileError(
+            f"method: expected one of {tuple(METHODS)}, got {method!r}",
+            parameter="method",
+        )
     plan = plan_harmonics(road_class, gd_n0, spectrum, w, band, length, dx)
     laplace_shape = check_distribution(distribution, kurtosis)
     if laplace_shape and method != "ifft":
         raise ProfileError(
             f"method: a Laplace road is made by FFT convolution; expected method='ifft', "
-            f"got {method!r}"
+            f"got {method!r}",
+            parameter="method",
         )
     rng, seed_used = random_generator(seed)
     if laplace_shape:

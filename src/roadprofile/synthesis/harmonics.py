@@ -35,7 +35,8 @@ def _target(road_class, gd_n0, spectrum, w, band):
     if len(given) != 1:
         raise ProfileError(
             "synthesize: give exactly one of road_class, gd_n0 or spectrum, got "
-            + (", ".join(given) or "none")
+            + (", ".join(given) or "none"),
+            mentions=("road_class", "gd_n0"),
         )
     lo, hi = checks.band(band)
     if spectrum is None:
@@ -48,12 +49,16 @@ def _target(road_class, gd_n0, spectrum, w, band):
         return road_class, gd_n0, w, knots, iso8608.model(knots, gd_n0, w)
     if not isinstance(spectrum, Spectrum):
         raise ProfileError(
-            f"spectrum: expected a roadprofile.Spectrum, got {type(spectrum).__name__}"
+            f"spectrum: expected a roadprofile.Spectrum, got {type(spectrum).__name__}",
+            parameter="spectrum",
         )
     keep = (spectrum.n > 0) & (spectrum.gd > 0)
     n, gd = spectrum.n[keep], spectrum.gd[keep]
     if n.size < 2:
-        raise ProfileError("spectrum: expected at least 2 frequencies > 0 with a PSD > 0")
+        raise ProfileError(
+            "spectrum: expected at least 2 frequencies > 0 with a PSD > 0",
+            parameter="spectrum",
+        )
     if lo < n[0] or hi > n[-1]:
         warnings.warn(
             f"synthesize: the spectrum covers {n[0]:.4g}-{n[-1]:.4g} cycles/m only; the band "
@@ -62,7 +67,10 @@ def _target(road_class, gd_n0, spectrum, w, band):
         )
     lo, hi = max(lo, n[0]), min(hi, n[-1])
     if lo >= hi:
-        raise ProfileError(f"band: no overlap with the spectrum's {n[0]:.4g}-{n[-1]:.4g} cycles/m")
+        raise ProfileError(
+            f"band: no overlap with the spectrum's {n[0]:.4g}-{n[-1]:.4g} cycles/m",
+            parameter="band",
+        )
     inner = (n > lo) & (n < hi)
     knots = np.concatenate([[lo], n[inner], [hi]])
     values = np.exp(np.interp(np.log(knots), np.log(n), np.log(gd)))
@@ -147,7 +155,8 @@ def random_generator(seed: Any) -> tuple[np.random.Generator, Any]:
         return np.random.default_rng(seed), seed.entropy
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ProfileError(
-            f"seed: expected a non-negative integer, a SeedSequence or a Generator, got {seed!r}"
+            f"seed: expected a non-negative integer, a SeedSequence or a Generator, got {seed!r}",
+            parameter="seed",
         )
     return np.random.default_rng(int(seed)), int(seed)
 
@@ -160,18 +169,25 @@ DISTRIBUTIONS = ("gaussian", "laplace")
 def check_distribution(distribution: Any, kurtosis: Any) -> bool:
     """True for a Laplace road (`kurtosis` checked > 0), False for a Gaussian one."""
     if distribution not in DISTRIBUTIONS:
-        raise ProfileError(f"distribution: expected one of {DISTRIBUTIONS}, got {distribution!r}")
+        raise ProfileError(
+            f"distribution: expected one of {DISTRIBUTIONS}, got {distribution!r}",
+            parameter="distribution",
+        )
     if distribution == "gaussian":
         if kurtosis is not None:
             raise ProfileError(
                 f"kurtosis: a Gaussian road has excess kurtosis 0; leave kurtosis out or "
-                f"pass distribution='laplace', got kurtosis={kurtosis!r}"
+                f"pass distribution='laplace', got kurtosis={kurtosis!r}",
+                parameter="kurtosis",
+                mentions=("kurtosis", "distribution"),
             )
         return False
     if kurtosis is None:
         raise ProfileError(
             "kurtosis: required for distribution='laplace' (the excess kurtosis of the "
-            "elevation, > 0)"
+            "elevation, > 0)",
+            parameter="kurtosis",
+            mentions=("distribution",),
         )
     positive(kurtosis, "kurtosis", "excess kurtosis of the elevation (> 0 for a Laplace road)")
     return True
@@ -222,7 +238,8 @@ def plan_harmonics(road_class, gd_n0, spectrum, w, band, length, dx) -> Harmonic
     count = int(np.floor(length / dx + 1e-9)) + 1
     if count < 4:
         raise ProfileError(
-            f"length: {length:g} m at dx={dx:g} m gives {count} samples; expected >= 4"
+            f"length: {length:g} m at dx={dx:g} m gives {count} samples; expected >= 4",
+            parameter="length",
         )
     road_class, gd_n0, w, knots, values = _target(road_class, gd_n0, spectrum, w, band)
     k, amplitude, covered = _harmonics(count, dx, knots, values)

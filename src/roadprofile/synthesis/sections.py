@@ -37,7 +37,8 @@ def _section(index: int, item: Any) -> tuple[str | None, float, float]:
         level, length = item
     except (TypeError, ValueError) as exc:
         raise ProfileError(
-            f"{name}: expected a pair (road_class or gd_n0, length), got {item!r}"
+            f"{name}: expected a pair (road_class or gd_n0, length), got {item!r}",
+            mentions=("road_class", "gd_n0"),
         ) from exc
     if isinstance(level, str):
         road_class = level.strip().upper()
@@ -75,7 +76,8 @@ def _seeds(seed: Any, count: int) -> tuple[list, int | None]:
         return copy.spawn(count), seed.entropy
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ProfileError(
-            f"seed: expected a non-negative integer, a SeedSequence or a Generator, got {seed!r}"
+            f"seed: expected a non-negative integer, a SeedSequence or a Generator, got {seed!r}",
+            parameter="seed",
         )
     return np.random.SeedSequence(int(seed)).spawn(count), int(seed)
 
@@ -90,14 +92,17 @@ def _track_width(track_width: Any, coherence: Any) -> float | None:
     if track_width is None:
         if not (isinstance(coherence, str) and coherence == "isotropic"):
             raise ProfileError(
-                f"coherence: only used with track_width (two tracks), got {coherence!r}"
+                f"coherence: only used with track_width (two tracks), got {coherence!r}",
+                parameter="coherence",
+                mentions=("track_width",),
             )
         return None
     track_width = positive(track_width, "track_width", "distance between the tracks in metres")
     if not callable(coherence) and not (isinstance(coherence, str) and coherence in models.MODELS):
         raise ProfileError(
             f"coherence: expected one of {tuple(models.MODELS)} or a function of the spatial "
-            f"frequency n [cycles/m] returning values in [0, 1], got {coherence!r}"
+            f"frequency n [cycles/m] returning values in [0, 1], got {coherence!r}",
+            parameter="coherence",
         )
     return track_width
 
@@ -223,10 +228,16 @@ def synthesize_sections(
     except TypeError as exc:
         raise ProfileError(
             f"sections: expected a sequence of (road_class or gd_n0, length) pairs, got "
-            f"{type(sections).__name__}"
+            f"{type(sections).__name__}",
+            parameter="sections",
+            mentions=("road_class", "gd_n0"),
         ) from exc
     if not items:
-        raise ProfileError("sections: expected at least one (road_class or gd_n0, length) pair")
+        raise ProfileError(
+            "sections: expected at least one (road_class or gd_n0, length) pair",
+            parameter="sections",
+            mentions=("road_class", "gd_n0"),
+        )
     parsed = [_section(i, item) for i, item in enumerate(items)]
     dx = positive(dx, "dx", "spacing in metres")
     transition = positive(transition, "transition", "length in metres")
@@ -237,7 +248,7 @@ def synthesize_sections(
     except (TypeError, ValueError):
         start = math.nan
     if not math.isfinite(start):
-        raise ProfileError("start: expected a finite distance in metres")
+        raise ProfileError("start: expected a finite distance in metres", parameter="start")
     last = len(parsed) - 1
     for i, (_, _, length) in enumerate(parsed):
         joins = (i > 0) + (i < last)
@@ -252,7 +263,8 @@ def synthesize_sections(
     if count < 4:
         raise ProfileError(
             f"sections: {bounds[-1] - start:g} m at dx={dx:g} m gives {count} samples; "
-            "expected >= 4"
+            "expected >= 4",
+            parameter="sections",
         )
     streams, seed_used = _seeds(seed, len(parsed))
     x = start + dx * np.arange(count)

@@ -35,7 +35,8 @@ def _coherence(coherence: Any, plan: Harmonics, spectrum, track_width: float):
     if coherence not in models.MODELS:
         raise ProfileError(
             f"coherence: expected one of {tuple(models.MODELS)} or a function of the spatial "
-            f"frequency n [cycles/m] returning values in [0, 1], got {coherence!r}"
+            f"frequency n [cycles/m] returning values in [0, 1], got {coherence!r}",
+            parameter="coherence",
         )
     if coherence == "isotropic" and spectrum is not None:
         power = 0.5 * plan.amplitude**2

@@ -1,23 +1,35 @@
 """Errors worded for the command line: the option a user typed, not the library's keyword.
 
-A library error names its parameter in `roadprofile.ProfileError.parameter`; `error_text`
-names the option of it (`roadprofile.app.cli.options.OPTION_NAMES`). A `UsageError` is the
-command line's own, already worded with its options.
+A library error names its parameter in `roadprofile.ProfileError.parameter`, and the other
+parameters its message mentions in `roadprofile.ProfileError.mentions`; `error_text` names
+their options (`roadprofile.app.cli.options.OPTION_NAMES`): ``segment_length: ...`` ->
+``--segment: ...``, ``pass dx=`` -> ``use --dx``, ``dx=0.25`` -> ``--dx 0.25``. A
+`UsageError` is the command line's own, already worded with its options.
 
-`option_wording` is the fallback for the errors that do not carry their parameter yet:
-it rewrites the library's keywords in the message (``pass dx=`` -> ``use --dx``). It is
-kept for the raise sites of library modules not converted to ``parameter=`` (see the
-report of the command-line refactor) and for warnings, which have no parameter.
+`option_wording` rewords every keyword of a message it finds, for what carries no such
+attributes yet: the warnings (a warning has no parameter), and the errors raised in the
+library modules not converted to ``parameter=`` / ``mentions=`` (`UNCONVERTED`).
 """
 
 from __future__ import annotations
 
 import re
+from collections.abc import Iterable
+from functools import lru_cache
 
 from roadprofile.app.cli.options import FLAGS, OPTION_NAMES, option_name
 from roadprofile.profile import ProfileError
 
-__all__ = ["UsageError", "error_text", "option_wording"]
+__all__ = ["UNCONVERTED", "UsageError", "error_text", "option_wording"]
+
+#: The library modules whose errors do not carry their `parameter` and `mentions` yet: their
+#: messages are reworded by `option_wording`, as a whole. Remove a module once it does.
+UNCONVERTED = (
+    "roadprofile.iso8608",
+    "roadprofile.passes",
+    "roadprofile.app.analysis",
+    "roadprofile.app.report",
+)
 
 
 class UsageError(ProfileError):
@@ -25,28 +37,67 @@ class UsageError(ProfileError):
 
 
 def error_text(exc: ProfileError) -> str:
-    """The message of `exc` as the command line shows it, naming its option."""
+    """The message of `exc` as the command line shows it, naming its options."""
     message = str(exc)
     if isinstance(exc, UsageError):
         return message
+    if _unconverted(exc):
+        return option_wording(message)
     parameter = getattr(exc, "parameter", None)
     option = option_name(parameter) if parameter is not None else None
     lead = f"{parameter}: "
     if option is not None and message.startswith(lead):
-        return f"{option}: {message[len(lead):]}"
-    return option_wording(message)
+        message = f"{option}: {message[len(lead):]}"
+    return _reworded(message, getattr(exc, "mentions", ()))
 
 
-# -- the fallback: keywords in a message without its parameter -----------------------------------
-_NAMES = "|".join(sorted(OPTION_NAMES, key=len, reverse=True))
+def option_wording(message: str) -> str:
+    """A message worded for the command line, every library keyword in it: ``pass dx=`` ->
+    ``use --dx``; for a warning, or an error of an `UNCONVERTED` module."""
+    return _reworded(message, OPTION_NAMES, leading=True)
+
+
+def _unconverted(exc: BaseException) -> bool:
+    """Whether `exc` was raised in an `UNCONVERTED` module (its innermost frame)."""
+    tb = exc.__traceback__
+    if tb is None:
+        return False
+    while tb.tb_next is not None:
+        tb = tb.tb_next
+    module = tb.tb_frame.f_globals.get("__name__", "")
+    return any(module == name or module.startswith(f"{name}.") for name in UNCONVERTED)
+
+
+# -- the keywords of a message: dx=0.25, pass dx=, segment_length -------------------------------
 # a keyword and its value as the library writes them: dx=0.25, gaps='interpolate',
 # missing=(value,), threshold='160 in/mi', units= (no value)
 _VALUE = r"""(?:'[^']*'|"[^"]*"|\([^)]*\)|[^\s,;)'"]+)?"""
-_KEYWORD = re.compile(rf"(\bpass )?(?<![\w.-])({_NAMES})=({_VALUE})")
-_LEADING_NAME = re.compile(rf"^({_NAMES}): ")
-# a parameter named with an underscore (segment_length) is never a word of prose
-_SNAKE = "|".join(sorted((n for n in OPTION_NAMES if "_" in n), key=len, reverse=True))
-_SNAKE_NAME = re.compile(rf"(?<![\w.-])({_SNAKE})(?![\w=])")
+
+
+@lru_cache(maxsize=64)
+def _patterns(names: tuple[str, ...]) -> tuple[re.Pattern, re.Pattern | None, re.Pattern]:
+    """The patterns of `names` (the longest first): keyword=value, snake_name, leading name."""
+    alternatives = "|".join(sorted(names, key=len, reverse=True))
+    keyword = re.compile(rf"(\bpass )?(?<![\w.-])({alternatives})=({_VALUE})")
+    # a parameter named with an underscore (segment_length) is never a word of prose
+    snakes = "|".join(sorted((n for n in names if "_" in n), key=len, reverse=True))
+    snake = re.compile(rf"(?<![\w.-])({snakes})(?![\w=])") if snakes else None
+    leading = re.compile(rf"^({alternatives}): ")
+    return keyword, snake, leading
+
+
+def _reworded(message: str, names: Iterable[str], leading: bool = False) -> str:
+    """`message` with the keywords of `names` (library parameters) named as options."""
+    names = tuple(sorted(name for name in set(names) if name in OPTION_NAMES))
+    if not names:
+        return message
+    keyword, snake, lead = _patterns(names)
+    if leading:
+        message = lead.sub(lambda m: f"{OPTION_NAMES[m.group(1)]}: ", message)
+    message = keyword.sub(_keyword, message)
+    if snake is not None:
+        message = snake.sub(lambda m: OPTION_NAMES[m.group(1)], message)
+    return message
 
 
 def _option_value(value: str) -> str:
@@ -68,10 +119,3 @@ def _keyword(match: re.Match) -> str:
         return match.group(0)  # "dx=0.25 m": a value told, not an option to give
     shown = option if option in FLAGS or not value else f"{option} {_option_value(value)}"
     return f"use {shown}" if said else shown
-
-
-def option_wording(message: str) -> str:
-    """A library message worded for the command line: ``pass dx=`` -> ``use --dx``."""
-    message = _LEADING_NAME.sub(lambda m: f"{OPTION_NAMES[m.group(1)]}: ", message)
-    message = _KEYWORD.sub(_keyword, message)
-    return _SNAKE_NAME.sub(lambda m: OPTION_NAMES[m.group(1)], message)

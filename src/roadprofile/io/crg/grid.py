@@ -33,9 +33,15 @@ def lateral_offset(v: Any) -> float:
     try:
         value = float(v)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"v: expected a lateral offset in metres, got {v!r}") from exc
+        raise ProfileError(
+            f"v: expected a lateral offset in metres, got {v!r}",
+            parameter="v",
+        ) from exc
     if not np.isfinite(value):
-        raise ProfileError(f"v: expected a finite lateral offset in metres, got {v!r}")
+        raise ProfileError(
+            f"v: expected a finite lateral offset in metres, got {v!r}",
+            parameter="v",
+        )
     return value
 
 
@@ -136,7 +142,8 @@ def cut(path, grid, channels, positions, v, notes) -> np.ndarray:
     if v < lo - V_TOLERANCE or v > hi + V_TOLERANCE:
         raise ProfileError(
             f"v: {v:g} m is outside the grid of {path}, whose long sections run from {lo:g} "
-            f"to {hi:g} m; expected v in that range"
+            f"to {hi:g} m; expected v in that range",
+            parameter="v",
         )
     nearest = int(np.argmin(np.abs(positions - v)))
     if abs(positions[nearest] - v) <= V_TOLERANCE:

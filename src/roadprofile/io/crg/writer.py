@@ -109,7 +109,8 @@ def _data_format(data_format: Any) -> str:
         return data_format.upper()
     raise ProfileError(
         f"data_format: expected one of {', '.join(WRITTEN_FORMATS)} (OpenCRG text or binary "
-        f"float64 data), got {data_format!r}"
+        f"float64 data), got {data_format!r}",
+        parameter="data_format",
     )
 
 
@@ -165,7 +166,8 @@ def _layout(profiles: Sequence[Profile], width: Any, v: Any):
         if (other.n, other.dx, other.start) != (first.n, first.dx, first.start):
             raise ProfileError(
                 f"profile: the long sections of a CRG file share one u grid; {first!r} and "
-                f"{other!r} differ in n, dx or start"
+                f"{other!r} differ in n, dx or start",
+                parameter="profile",
             )
     if len(profiles) == 1:
         half = _width(width) / 2
@@ -175,16 +177,24 @@ def _layout(profiles: Sequence[Profile], width: Any, v: Any):
             raise ProfileError(
                 "profile: several profiles are the long sections of one CRG grid; expected "
                 "each to have meta['v'] (its lateral offset in metres, positive to the "
-                "left), or pass v="
+                "left), or pass v=",
+                parameter="profile",
+                mentions=("v",),
             )
         v = [p.meta["v"] for p in profiles]
     offsets = np.array([lateral_offset(value) for value in v], dtype=np.float64)
     if offsets.shape != (len(profiles),):
-        raise ProfileError(f"v: expected {len(profiles)} offsets, one per profile, got {v!r}")
+        raise ProfileError(
+            f"v: expected {len(profiles)} offsets, one per profile, got {v!r}",
+            parameter="v",
+        )
     order = np.argsort(offsets, kind="stable")
     offsets = offsets[order]
     if np.any(np.diff(offsets) <= 0):
-        raise ProfileError(f"v: two profiles at the same lateral offset ({list(offsets)})")
+        raise ProfileError(
+            f"v: two profiles at the same lateral offset ({list(offsets)})",
+            parameter="v",
+        )
     return offsets, [profiles[i].elevation for i in order]
 
 

@@ -407,11 +407,16 @@ def write(profiles: Sequence[Profile], *, separator: str = ",") -> Iterator[str]
     """
     if separator not in WRITE_SEPARATORS:
         known = ", ".join(map(repr, WRITE_SEPARATORS))
-        raise ProfileError(f"separator: expected one of {known}, got {separator!r}")
+        raise ProfileError(
+            f"separator: expected one of {known}, got {separator!r}",
+            parameter="separator",
+        )
     if len(profiles) != 1:
         raise ProfileError(
             f"profile: a CSV file holds one profile, got {len(profiles)}; write each to its "
-            f"own file, or use format='erd' for several channels"
+            f"own file, or use format='erd' for several channels",
+            parameter="profile",
+            mentions=("format",),
         )
     (profile,) = profiles
     yield (

@@ -95,7 +95,8 @@ def pick_columns(
         return xcol, candidates[0], None
     raise ProfileError(
         f"{path}: {len(candidates)} elevation columns ({column_listing(names, candidates)}); pass "
-        f"channel= (a column name or 0-based column index) to choose one"
+        f"channel= (a column name or 0-based column index) to choose one",
+        mentions=("channel",),
     )
 
 
@@ -105,7 +106,8 @@ def _column_by_channel(path, names, bases, xcol, channel) -> int:
         if not 0 <= index < len(names) or index == xcol:
             raise ProfileError(
                 f"channel: column {index} is not an elevation column of {path}; expected one "
-                f"of {column_listing(names, [i for i in range(len(names)) if i != xcol])}"
+                f"of {column_listing(names, [i for i in range(len(names)) if i != xcol])}",
+                parameter="channel",
             )
         return index
     if isinstance(channel, str):
@@ -115,9 +117,13 @@ def _column_by_channel(path, names, bases, xcol, channel) -> int:
                 return i
         raise ProfileError(
             f"channel: no column {channel!r} in {path}; expected one of "
-            f"{column_listing(names, [i for i in range(len(names)) if i != xcol])}"
+            f"{column_listing(names, [i for i in range(len(names)) if i != xcol])}",
+            parameter="channel",
         )
-    raise ProfileError(f"channel: expected a column name or index, got {channel!r}")
+    raise ProfileError(
+        f"channel: expected a column name or index, got {channel!r}",
+        parameter="channel",
+    )
 
 
 def column_listing(names: list[str], columns: list[int]) -> str:
