@@ -81,3 +81,40 @@ def test_a_survey_worker_error_keeps_its_parameter_across_processes():
         with pytest.raises(ProfileError) as caught:
             future.result()
     assert caught.value.parameter == "segment_length"
+
+
+def test_an_error_keeps_its_mentions_through_pickling():
+    error = ProfileError("x.csv: irregular; pass dx= to resample", mentions=("dx",))
+    assert ProfileError("x").mentions == ()
+    copy = pickle.loads(pickle.dumps(error))
+    assert copy.mentions == ("dx",) and copy.parameter is None and str(copy) == str(error)
+
+
+def test_the_mentioned_keywords_are_named_as_options():
+    error = ProfileError("x.csv: irregular; pass dx= (e.g. dx=0.25) to resample", mentions=("dx",))
+    assert error_text(error) == "x.csv: irregular; use --dx (e.g. --dx 0.25) to resample"
+    error = ProfileError(
+        "segment_length: 9 m is too long; omit segment_length",
+        parameter="segment_length",
+        mentions=("segment_length",),
+    )
+    assert error_text(error) == "--segment: 9 m is too long; omit --segment"
+    # a value told, not an option to give; and a keyword not mentioned stays as written
+    told = ProfileError("a.csv: dx=0.25 m; pass format=", mentions=("dx",))
+    assert error_text(told) == "a.csv: dx=0.25 m; pass format="
+
+
+def test_a_leading_name_is_worded_from_the_parameter_only():
+    assert error_text(ProfileError("segment_length: bad")) == "segment_length: bad"
+    assert error_text(ProfileError("dx: bad", parameter="dx")) == "--dx: bad"
+
+
+def test_the_errors_of_an_unconverted_module_keep_the_regex_wording():
+    from roadprofile.app.cli import wording
+
+    assert "roadprofile.passes" in wording.UNCONVERTED
+    namespace = {"ProfileError": ProfileError, "__name__": "roadprofile.passes"}
+    exec("def fail():\n    raise ProfileError('max_shift: expected max_shift=0.5')", namespace)
+    with pytest.raises(ProfileError) as caught:
+        namespace["fail"]()
+    assert error_text(caught.value) == "--max-shift: expected --max-shift 0.5"
