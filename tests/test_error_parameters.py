@@ -43,29 +43,61 @@ _LEAD = re.compile(r"^([A-Za-z_]\w*): ")
 _HOLE = "\x00"  # stands for a {value} of an f-string
 
 
-def _text(node: ast.expr) -> str | None:
-    """The literal text of a message, each ``{...}`` of an f-string a `_HOLE`."""
+def _text(node: ast.expr, local: dict[str, str]) -> str | None:
+    """The literal text of a message, each ``{...}`` of an f-string a `_HOLE`, but for a
+    ``{hint}`` of a string the function assigned before (its text, in place)."""
     if isinstance(node, ast.Constant) and isinstance(node.value, str):
         return node.value
     if isinstance(node, ast.JoinedStr):
-        return "".join(v.value if isinstance(v, ast.Constant) else _HOLE for v in node.values)
+        return "".join(_part(v, local) for v in node.values)
     if isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add):
-        return (_text(node.left) or _HOLE) + (_text(node.right) or _HOLE)
+        return (_text(node.left, local) or _HOLE) + (_text(node.right, local) or _HOLE)
     return None
+
+
+def _part(value: ast.expr, local: dict[str, str]) -> str:
+    if isinstance(value, ast.Constant):
+        return value.value
+    inner = value.value if isinstance(value, ast.FormattedValue) else None
+    if isinstance(inner, ast.Name) and value.conversion == -1 and inner.id in local:
+        return local[inner.id]
+    return _HOLE
+
+
+def _strings(function: ast.AST) -> dict[str, str]:
+    """The strings a function assigns to a plain name (``hint = "..."``)."""
+    local: dict[str, str] = {}
+    for node in ast.walk(function):
+        if (
+            isinstance(node, ast.Assign)
+            and len(node.targets) == 1
+            and isinstance(node.targets[0], ast.Name)
+        ):
+            text = _text(node.value, {})
+            if text is not None:
+                local[node.targets[0].id] = text
+    return local
 
 
 def _raise_sites():
     """(path relative to src, line, message text, keywords) of each ``ProfileError(...)``."""
     for path in sorted([*SRC.glob("roadprofile/**/*.py"), *SRC.glob("vehicle/**/*.py")]):
         rel = path.relative_to(SRC).as_posix()
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        functions = [n for n in ast.walk(tree) if isinstance(n, ast.FunctionDef)]
+        scope = {}  # call -> the strings of its innermost function
+        for function in functions:  # outer first (ast.walk is breadth-first)
+            local = _strings(function)
+            for node in ast.walk(function):
+                scope[node] = local
+        for node in ast.walk(tree):
             if (
                 isinstance(node, ast.Call)
                 and isinstance(node.func, ast.Name)
                 and node.func.id == "ProfileError"
                 and node.args
             ):
-                text = _text(node.args[0])
+                text = _text(node.args[0], scope.get(node, {}))
                 if text is not None:
                     yield rel, node.lineno, text, {k.arg: k.value for k in node.keywords}
 
@@ -91,6 +123,45 @@ def test_a_message_starting_with_a_parameter_carries_it():
         given = keywords.get("parameter")
         if not (isinstance(given, ast.Constant) and given.value == lead.group(1)):
             missing.append(f"{rel}:{line}: {lead.group(1)}")
+    assert not missing, "raise sites without parameter=<their leading name>:\n" + "\n".join(
+        missing
+    )
+
+
+# A message starting with the value of one of these variables starts with a parameter's name
+# (``f"{name}: expected ..."`` in a check given the name); sections.py's `name` is a label
+# of an item (``sections[2]``), a pass's not a parameter.
+NAME_VARIABLES = {"name", "what", "option", "parameter"}
+NAME_LABELS = {"roadprofile/synthesis/sections.py"}
+
+
+def test_a_message_starting_with_a_named_parameter_carries_it():
+    missing = []
+    for path in sorted([*SRC.glob("roadprofile/**/*.py"), *SRC.glob("vehicle/**/*.py")]):
+        rel = path.relative_to(SRC).as_posix()
+        if not _converted(rel) or rel in NAME_LABELS:
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if not (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Name)
+                and node.func.id == "ProfileError"
+                and node.args
+                and isinstance(node.args[0], ast.JoinedStr)
+            ):
+                continue
+            first, *rest = node.args[0].values
+            lead = getattr(first, "value", None)
+            if not (
+                isinstance(lead, ast.Name)
+                and lead.id in NAME_VARIABLES
+                and rest
+                and str(getattr(rest[0], "value", "")).startswith(": ")
+            ):
+                continue
+            given = {k.arg: k.value for k in node.keywords}.get("parameter")
+            if not (isinstance(given, ast.Name) and given.id == lead.id):
+                missing.append(f"{rel}:{node.lineno}: {{{lead.id}}}")
     assert not missing, "raise sites without parameter=<their leading name>:\n" + "\n".join(
         missing
     )

@@ -381,7 +381,7 @@ def sweep(
             message = str(exc)
             if message.startswith("profile:"):
                 message = f"profile ({name} track):" + message[len("profile:") :]
-            raise ProfileError(message) from None
+            raise ProfileError(message, parameter=exc.parameter, mentions=exc.mentions) from None
     table = pd.concat(tables, names=["track"])
     table.attrs = {
         "thresholds": dataclasses.asdict(thresholds),

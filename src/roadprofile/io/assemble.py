@@ -388,6 +388,7 @@ def check_plausible(x, z, lines, *, path, factor, unit):
         "gap); if the unit is wrong, pass units=; if the elevations are right, pass "
         "implausible='accept'"
     )
+    HINTED = ("missing", "gaps", "units", "implausible")  # the keywords of the hint
     with np.errstate(over="ignore", invalid="ignore"):
         measured = z if everywhere else z[good]
         level = np.median(measured)
@@ -401,7 +402,8 @@ def check_plausible(x, z, lines, *, path, factor, unit):
         raise ProfileError(
             f"{path}: {lines[i]}: elevation {z[i] / factor:g} {unit} lies {abs(z[i] - level):.4g} "
             f"m from the median elevation of the profile, more than any road "
-            f"({MAX_ELEVATION:g} m); {hint}"
+            f"({MAX_ELEVATION:g} m); {hint}",
+            mentions=HINTED,
         )
     bad = np.flatnonzero(~(jump <= bound))
     if bad.size:
@@ -412,7 +414,8 @@ def check_plausible(x, z, lines, *, path, factor, unit):
         raise ProfileError(
             f"{path}: {lines[odd]}: elevation {z[odd] / factor:g} {unit}: a jump of "
             f"{jump[k]:.4g} m between samples {run[k]:.4g} m apart ({lines[a]} to {lines[b]}), "
-            f"more than any road has ({MAX_JUMP:g} m + {MAX_GRADE:g} x distance); {hint}"
+            f"more than any road has ({MAX_JUMP:g} m + {MAX_GRADE:g} x distance); {hint}",
+            mentions=HINTED,
         )
 
 

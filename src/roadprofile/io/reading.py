@@ -135,7 +135,8 @@ def read_profile(source, path, name, format, options, dx, checks, stream) -> Pro
     for option in _OPTIONS:
         if options[option] is not None and option not in fmt.options:
             raise ProfileError(
-                f"{option}: not used by the {fmt.name} format of {path}; leave it out"
+                f"{option}: not used by the {fmt.name} format of {path}; leave it out",
+                parameter=option,
             )
     # huge numbers in a file overflow to inf on the way; every result is checked for being
     # finite (an error naming the file), so numpy's overflow warnings would only be noise

@@ -58,7 +58,9 @@ def write_profiles(
     if unknown:
         takes = ", ".join(sorted(accepted)) or "no options"
         raise ProfileError(
-            f"{', '.join(unknown)}: not an option of the {fmt.name} writer ({takes}) for {target}"
+            f"{', '.join(unknown)}: not an option of the {fmt.name} writer ({takes}) for {target}",
+            parameter=unknown[0] if len(unknown) == 1 else None,
+            mentions=accepted,
         )
     binary, chunks = _content(fmt.writer(profiles, **options))
     if stream is not None:

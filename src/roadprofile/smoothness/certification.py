@@ -262,11 +262,13 @@ def _check_recorded_overlap(
         spans = ", ".join(
             f"{label} {p.start:g}-{p.end:g} m" for label, p in zip(labels, profiles, strict=True)
         )
+        parameter = "reference" if labels[0] == "reference" else "runs"
         raise ProfileError(
-            f"{labels[0] if labels[0] == 'reference' else 'runs'}: "
+            f"{parameter}: "
             f"{' and '.join(labels) if len(labels) == 2 else 'the runs'} cannot overlap "
             f"over min_overlap={min_overlap:g} m within max_shift=±{max_shift:g} m ({spans}); "
             "expected runs over the same section",
+            parameter=parameter,
             mentions=("max_shift", "min_overlap"),
         )
 

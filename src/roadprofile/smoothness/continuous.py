@@ -168,6 +168,7 @@ def parse_threshold(threshold) -> float:
             raise ProfileError(
                 f"threshold: expected '<value> <unit>' ({hint}), got {threshold!r}",
                 parameter="threshold",
+                mentions=("threshold",),  # the hint's example
             )
         value, unit = match.groups()
     elif isinstance(threshold, tuple) and len(threshold) == 2:
@@ -176,11 +177,13 @@ def parse_threshold(threshold) -> float:
         raise ProfileError(
             f"threshold: {threshold!r} has no unit (m/km or in/mi differ 63-fold); {hint}",
             parameter="threshold",
+            mentions=("threshold",),  # the hint's example
         )
     else:
         raise ProfileError(
             f"threshold: expected a value with a unit ({hint}), got {threshold!r}",
             parameter="threshold",
+            mentions=("threshold",),  # the hint's example
         )
     key = str(unit).strip().lower()
     if key not in THRESHOLD_UNITS:
