@@ -203,3 +203,24 @@ def test_the_unconverted_modules_are_the_allowed_ones():
     modules = {m.removeprefix("roadprofile.").replace(".", "/") for m in UNCONVERTED}
     assert {f"roadprofile/{m}" for m in modules} <= {p.rstrip("/").removesuffix(".py")
                                                      for p in NOT_YET}
+
+
+def test_the_warnings_of_converted_modules_name_no_keyword():
+    """The command line shows them as they are (`wording.warning_text`): a warning that
+    names ``dx=`` or ``segment_length`` would read as the library's, not as an option."""
+    named = []
+    for path in sorted([*SRC.glob("roadprofile/**/*.py"), *SRC.glob("vehicle/**/*.py")]):
+        rel = path.relative_to(SRC).as_posix()
+        if not _converted(rel):
+            continue
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if (
+                isinstance(node, ast.Call)
+                and isinstance(node.func, ast.Attribute)
+                and node.func.attr == "warn"
+                and node.args
+            ):
+                text = _text(node.args[0], {})
+                if text is not None and option_wording(text) != text:
+                    named.append(f"{rel}:{node.lineno}")
+    assert not named, "warnings naming library keywords:\n" + "\n".join(named)

@@ -118,3 +118,31 @@ def test_the_errors_of_an_unconverted_module_keep_the_regex_wording():
     with pytest.raises(ProfileError) as caught:
         namespace["fail"]()
     assert error_text(caught.value) == "--max-shift: expected --max-shift 0.5"
+
+
+def _warned_in(module: str, message: str) -> str:
+    """What the command line shows of a warning issued in `module`."""
+    import warnings
+
+    from roadprofile.app.cli.wording import warning_text
+
+    shown = []
+
+    def show(message, category, filename, lineno, file=None, line=None):
+        shown.append(warning_text(message))
+
+    namespace = {"warnings": warnings, "__name__": module}
+    exec(f"def warn():\n    warnings.warn({message!r}, stacklevel=2)", namespace)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")
+        warnings.showwarning = show
+        namespace["warn"]()
+    return shown[0]
+
+
+def test_only_the_warnings_of_unconverted_modules_are_reworded():
+    message = "passes: peaks beyond max_shift=±0.5 m (raise max_shift)"
+    assert _warned_in("roadprofile.passes", message) == (
+        "passes: peaks beyond --max-shift ±0.5 m (raise --max-shift)"
+    )
+    assert _warned_in("roadprofile.synthesis.harmonics", message) == message

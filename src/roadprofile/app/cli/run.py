@@ -12,14 +12,14 @@ from collections.abc import Sequence
 from roadprofile.app.cli.inputs import split_units
 from roadprofile.app.cli.parser import build_parser
 from roadprofile.app.cli.status import ExitStatus
-from roadprofile.app.cli.wording import error_text, option_wording
+from roadprofile.app.cli.wording import error_text, warning_text
 from roadprofile.profile import ProfileError
 
 __all__ = ["main"]
 
 
 def _one_line_warning(message, category, filename, lineno, line=None) -> str:
-    return f"roadprofile: warning: {option_wording(str(message))}\n"
+    return f"roadprofile: warning: {warning_text(message)}\n"
 
 
 def _silence_stdout() -> None:

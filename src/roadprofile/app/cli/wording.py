@@ -7,23 +7,26 @@ their options (`roadprofile.app.cli.options.OPTION_NAMES`): ``segment_length: ..
 `UsageError` is the command line's own, already worded with its options.
 
 `option_wording` rewords every keyword of a message it finds, for what carries no such
-attributes yet: the warnings (a warning has no parameter), and the errors raised in the
-library modules not converted to ``parameter=`` / ``mentions=`` (`UNCONVERTED`).
+attributes yet: the errors and warnings of the library modules not converted to
+``parameter=`` / ``mentions=`` (`UNCONVERTED`). The warnings of the other modules name no
+keyword (tests/test_error_parameters.py) and are shown as they are (`warning_text`).
 """
 
 from __future__ import annotations
 
 import re
+import sys
 from collections.abc import Iterable
 from functools import lru_cache
 
 from roadprofile.app.cli.options import FLAGS, OPTION_NAMES, option_name
 from roadprofile.profile import ProfileError
 
-__all__ = ["UNCONVERTED", "UsageError", "error_text", "option_wording"]
+__all__ = ["UNCONVERTED", "UsageError", "error_text", "option_wording", "warning_text"]
 
-#: The library modules whose errors do not carry their `parameter` and `mentions` yet: their
-#: messages are reworded by `option_wording`, as a whole. Remove a module once it does.
+#: The library modules whose errors do not carry their `parameter` and `mentions` yet, and
+#: whose warnings name keywords: their messages are reworded by `option_wording`, as a
+#: whole. Remove a module once it is converted.
 UNCONVERTED = (
     "roadprofile.iso8608",
     "roadprofile.passes",
@@ -51,6 +54,20 @@ def error_text(exc: ProfileError) -> str:
     return _reworded(message, getattr(exc, "mentions", ()))
 
 
+def warning_text(message: object) -> str:
+    """A library warning as the command line shows it: reworded by `option_wording` if it
+    comes from an `UNCONVERTED` module, else as it is. Called while the warning is shown
+    (``warnings.formatwarning``): the module is the library's innermost on the stack."""
+    text = str(message)
+    frame = sys._getframe(1)
+    while frame is not None:
+        module = frame.f_globals.get("__name__", "")
+        if module.startswith(("roadprofile.", "vehicle.")) and not module.startswith(_CLI):
+            return option_wording(text) if _is_unconverted(module) else text
+        frame = frame.f_back
+    return text
+
+
 def option_wording(message: str) -> str:
     """A message worded for the command line, every library keyword in it: ``pass dx=`` ->
     ``use --dx``; for a warning, or an error of an `UNCONVERTED` module."""
@@ -64,8 +81,14 @@ def _unconverted(exc: BaseException) -> bool:
         return False
     while tb.tb_next is not None:
         tb = tb.tb_next
-    module = tb.tb_frame.f_globals.get("__name__", "")
+    return _is_unconverted(tb.tb_frame.f_globals.get("__name__", ""))
+
+
+def _is_unconverted(module: str) -> bool:
     return any(module == name or module.startswith(f"{name}.") for name in UNCONVERTED)
+
+
+_CLI = "roadprofile.app.cli."
 
 
 # -- the keywords of a message: dx=0.25, pass dx=, segment_length -------------------------------
