@@ -19,16 +19,10 @@ from roadprofile.app.cli.wording import UNCONVERTED, _reworded, option_wording
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 
-# The modules others are changing now: their raise sites still go without parameter= (their
-# errors are worded by the command line's regex, `roadprofile.app.cli.wording.UNCONVERTED`).
-# Remove an entry once its module is converted.
-NOT_YET = (
-    "roadprofile/iso8608.py",
-    "roadprofile/iso8608/",  # the package it is being split into
-    "roadprofile/passes.py",
-    "roadprofile/app/analysis",
-    "roadprofile/app/report",
-)
+# Modules whose errors carry their parameter but one of whose warnings still names a
+# library keyword (passes: "within max_shift=±2 m"), reworded by the command line's
+# regex (`roadprofile.app.cli.wording.UNCONVERTED`). Remove an entry once it is converted.
+WARNINGS_NOT_YET = ("roadprofile/passes.py",)
 # Leading names that are not a parameter: a class, a method or a function speaking.
 NOT_PARAMETERS = {
     ("roadprofile/spectrum.py", "Spectrum"),
@@ -106,7 +100,7 @@ SITES = list(_raise_sites())
 
 
 def _converted(rel: str) -> bool:
-    return not rel.startswith(NOT_YET)
+    return True  # every module's errors carry parameter= and mentions=
 
 
 def test_the_scan_finds_the_raise_sites():
@@ -201,8 +195,8 @@ def _words(body: str, name: str) -> bool:
 
 def test_the_unconverted_modules_are_the_allowed_ones():
     modules = {m.removeprefix("roadprofile.").replace(".", "/") for m in UNCONVERTED}
-    assert {f"roadprofile/{m}" for m in modules} <= {p.rstrip("/").removesuffix(".py")
-                                                     for p in NOT_YET}
+    allowed = {p.rstrip("/").removesuffix(".py") for p in WARNINGS_NOT_YET}
+    assert {f"roadprofile/{m}" for m in modules} <= allowed
 
 
 def test_the_warnings_of_converted_modules_name_no_keyword():
@@ -211,7 +205,7 @@ def test_the_warnings_of_converted_modules_name_no_keyword():
     named = []
     for path in sorted([*SRC.glob("roadprofile/**/*.py"), *SRC.glob("vehicle/**/*.py")]):
         rel = path.relative_to(SRC).as_posix()
-        if not _converted(rel):
+        if rel.startswith(WARNINGS_NOT_YET):
             continue
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             if (

@@ -54,20 +54,26 @@ def check_passes(passes: Sequence[Profile]) -> list[Profile]:
         passes = list(passes)
     except TypeError as exc:
         raise ProfileError(
-            f"passes: expected a sequence of Profiles, got {type(passes).__name__}"
+            f"passes: expected a sequence of Profiles, got {type(passes).__name__}",
+            parameter="passes",
         ) from exc
     for i, p in enumerate(passes):
         if not isinstance(p, Profile):
-            raise ProfileError(f"passes: item {i} is a {type(p).__name__}, expected a Profile")
+            raise ProfileError(
+                f"passes: item {i} is a {type(p).__name__}, expected a Profile", parameter="passes"
+            )
     if len(passes) < 2:
-        raise ProfileError(f"passes: expected at least 2 passes, got {len(passes)}")
+        raise ProfileError(
+            f"passes: expected at least 2 passes, got {len(passes)}", parameter="passes"
+        )
     ref = passes[0]
     for i, p in enumerate(passes[1:], start=1):
         if not math.isclose(p.dx, ref.dx, rel_tol=1e-9):
             raise ProfileError(
                 f"passes: {pass_label(i, p)} has dx={p.dx:g} m but {pass_label(0, ref)} has "
                 f"dx={ref.dx:g} m; expected the same spacing (resample first: "
-                f"Profile.resample(dx))"
+                f"Profile.resample(dx))",
+                parameter="passes",
             )
     return passes
 
@@ -172,11 +178,14 @@ def _coarse_lag(
             raise ProfileError(
                 f"passes: {labels[1]} has no overlap of at least {min_count} samples with "
                 f"{labels[0]} within max_shift=±{max_shift:g} m (its distances "
-                f"{other.start:g}-{other.end:g} m, the reference's {ref.start:g}-{ref.end:g} m)"
+                f"{other.start:g}-{other.end:g} m, the reference's {ref.start:g}-{ref.end:g} m)",
+                parameter="passes",
+                mentions=("max_shift",),
             )
         raise ProfileError(
             f"passes: {labels[1]} or {labels[0]} has no variation left in the "
-            f"{_band_text(ref.dx)} band; expected a profile with roughness to correlate"
+            f"{_band_text(ref.dx)} band; expected a profile with roughness to correlate",
+            parameter="passes",
         )
     k = int(np.argmax(np.where(candidate, r, -np.inf)))
     outside = enough & ~window
@@ -395,7 +404,9 @@ def common_overlap(profiles: list[Profile], labels: list[str]) -> list[np.ndarra
         spans = ", ".join(
             f"{lab} {p.start:g}-{p.end:g} m" for lab, p in zip(labels, profiles, strict=True)
         )
-        raise ProfileError(f"passes: no common overlap of 2 samples or more ({spans})")
+        raise ProfileError(
+            f"passes: no common overlap of 2 samples or more ({spans})", parameter="passes"
+        )
     starts = [round((lo - p.start) / dx) for p in profiles]
     return [p.elevation[i : i + count] for p, i in zip(profiles, starts, strict=True)]
 
@@ -408,7 +419,8 @@ def check_aligned(aligned, passes: list[Profile]) -> list[Profile] | None:
     if len(aligned) != len(passes) or any("shift_m" not in p.meta for p in aligned):
         raise ProfileError(
             f"aligned: expected align(passes) of the {len(passes)} passes (each with "
-            "meta['shift_m']), as `align` returns them"
+            "meta['shift_m']), as `align` returns them",
+            parameter="aligned",
         )
     return aligned
 
@@ -458,7 +470,10 @@ def average(
     labels = [pass_label(i, p) for i, p in enumerate(passes)]
     on_grid = check_aligned(aligned, passes)  # aligned by the caller, or None
     if on_grid is not None and not align:
-        raise ProfileError("aligned: given with align=False; expected align=True (the default)")
+        raise ProfileError(
+            "aligned: given with align=False; expected align=True (the default)",
+            parameter="aligned",
+        )
     if on_grid is None and align:
         on_grid = _align(passes, max_shift)
     elif on_grid is None:

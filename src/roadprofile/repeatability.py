@@ -121,7 +121,8 @@ def _best_lag(p: np.ndarray, q: np.ndarray, pair: _Pair) -> tuple[int, float]:
         raise ProfileError(
             f"passes: {pair.labels[0]} and {pair.labels[1]}: no lag within max_shift="
             f"±{pair.max_shift:g} m has an overlap of at least half their {n} IRI-filtered "
-            "samples with content in the IRI waveband; expected longer, rough profiles"
+            "samples with content in the IRI waveband; expected longer, rough profiles",
+            parameter="passes", mentions=("max_shift",),
         )
     return best_lag, best
 

@@ -260,7 +260,7 @@ def iri_interval(length: float) -> float:
 def _check_passes(passes: Any) -> tuple[Profile, ...]:
     items = (passes,) if isinstance(passes, Profile) else tuple(passes)
     if not items:
-        raise ProfileError("passes: expected at least one Profile, got none")
+        raise ProfileError("passes: expected at least one Profile, got none", parameter="passes")
     for i, item in enumerate(items):
         if not isinstance(item, Profile):
             raise ProfileError(f"passes[{i}]: expected a roadprofile.Profile, got {item!r:.60}")
@@ -272,11 +272,16 @@ def _speeds(speeds_kmh: Any) -> tuple[float, ...]:
     try:
         speeds = tuple(float(v) for v in np.atleast_1d(np.asarray(speeds_kmh, dtype=float)))
     except (TypeError, ValueError):
-        raise ProfileError(f"speeds_kmh: {expected}, got {speeds_kmh!r}") from None
+        raise ProfileError(
+            f"speeds_kmh: {expected}, got {speeds_kmh!r}", parameter="speeds_kmh"
+        ) from None
     if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
-        raise ProfileError(f"speeds_kmh: {expected}, got {speeds_kmh!r}")
+        raise ProfileError(f"speeds_kmh: {expected}, got {speeds_kmh!r}", parameter="speeds_kmh")
     if len(set(speeds)) != len(speeds):
-        raise ProfileError(f"speeds_kmh: {expected}, got repeated speeds in {speeds_kmh!r}")
+        raise ProfileError(
+            f"speeds_kmh: {expected}, got repeated speeds in {speeds_kmh!r}",
+            parameter="speeds_kmh",
+        )
     return tuple(sorted(speeds))  # a sweep reads from slow to fast
 
 
@@ -364,7 +369,10 @@ def analyze(
     passes = _check_passes(passes)
     options = dict(detrend_options or {})
     if sources and len(sources) != len(passes):
-        raise ProfileError(f"sources: expected one per pass ({len(passes)}), got {len(sources)}")
+        raise ProfileError(
+            f"sources: expected one per pass ({len(passes)}), got {len(sources)}",
+            parameter="sources",
+        )
     sources = tuple(
         str(s) for s in (sources or [p.meta.get("source") or p.name or "" for p in passes])
     )

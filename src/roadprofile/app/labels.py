@@ -90,7 +90,10 @@ def survey_fields(
     given = dict(given or {})
     unknown = set(given) - set(SURVEY_FIELDS)
     if unknown:
-        raise ProfileError(f"survey: unknown field(s) {sorted(unknown)}; expected {SURVEY_FIELDS}")
+        raise ProfileError(
+            f"survey: unknown field(s) {sorted(unknown)}; expected {SURVEY_FIELDS}",
+            parameter="survey",
+        )
     fields: dict[str, str | None] = {}
     for name in SURVEY_FIELDS:
         if given.get(name):

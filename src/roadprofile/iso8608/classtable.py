@@ -84,7 +84,8 @@ def class_gd_n0(road_class: str) -> float:
     letter = str(road_class).strip().upper()
     if letter not in CLASS_NAMES:
         raise ProfileError(
-            f"road_class: expected one of {', '.join(CLASS_NAMES)}, got {road_class!r}"
+            f"road_class: expected one of {', '.join(CLASS_NAMES)}, got {road_class!r}",
+            parameter="road_class",
         )
     return float(_class_means()[CLASS_NAMES.index(letter)])
 
@@ -99,9 +100,13 @@ def class_of(gd_n0: float) -> str:
     try:
         value = float(gd_n0)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"gd_n0: expected a PSD level in m^3, got {gd_n0!r}") from exc
+        raise ProfileError(
+            f"gd_n0: expected a PSD level in m^3, got {gd_n0!r}", parameter="gd_n0"
+        ) from exc
     if not np.isfinite(value) or value <= 0:
-        raise ProfileError(f"gd_n0: expected a positive finite PSD level in m^3, got {gd_n0!r}")
+        raise ProfileError(
+            f"gd_n0: expected a positive finite PSD level in m^3, got {gd_n0!r}", parameter="gd_n0"
+        )
     upper = _class_means() * 2.0
     k = int(np.searchsorted(upper, value, side="right"))
     return CLASS_NAMES[min(k, len(CLASS_NAMES) - 1)]

@@ -86,7 +86,8 @@ def _spectrum_of(data: Any) -> Spectrum:
         # grade is not roughness: a linear trend per segment would add (n)^-2 leakage
         return psd(data, detrend="linear")
     raise ProfileError(
-        f"profile_or_spectrum: expected a Profile or a Spectrum, got {type(data).__name__}"
+        f"profile_or_spectrum: expected a Profile or a Spectrum, got {type(data).__name__}",
+        parameter="profile_or_spectrum",
     )
 
 
@@ -94,7 +95,7 @@ def _usable_range(spectrum: Spectrum) -> tuple[float, float]:
     """Lowest and highest spatial frequency [cycles/m] the spectrum resolves."""
     positive = spectrum.n > 0
     if not positive.any():
-        raise ProfileError("fit: the spectrum has no frequency above 0 cycles/m")
+        raise ProfileError("fit: the spectrum has no frequency above 0 cycles/m", parameter="fit")
     if spectrum.fraction is not None:
         lower, upper = spectrum.band_edges()
         return float(lower[positive][0]), float(upper[positive][-1])
@@ -117,7 +118,8 @@ def _band_used(spectrum: Spectrum, band: tuple[float, float]) -> tuple[float, fl
         raise ProfileError(
             f"fit: the spectrum covers {first:.4g}-{last:.4g} cycles/m; of the band "
             f"{lo:g}-{hi:g} cycles/m less than one octave remains "
-            f"({used[0]:.4g}-{used[1]:.4g}): the profile is too short or too coarse"
+            f"({used[0]:.4g}-{used[1]:.4g}): the profile is too short or too coarse",
+            parameter="fit",
         )
     if used != (lo, hi):
         why = []
@@ -213,16 +215,20 @@ def fit(
     spectrum = _spectrum_of(profile_or_spectrum)
     band = checks.band(band)
     if fraction not in FRACTIONS:
-        raise ProfileError(f"fraction: expected one of {FRACTIONS}, got {fraction!r}")
+        raise ProfileError(
+            f"fraction: expected one of {FRACTIONS}, got {fraction!r}", parameter="fraction"
+        )
     if w is not None:
         try:
             w = float(w)
         except (TypeError, ValueError) as exc:
-            raise ProfileError(f"w: expected a number or None, got {w!r}") from exc
+            raise ProfileError(f"w: expected a number or None, got {w!r}", parameter="w") from exc
         if not np.isfinite(w):
-            raise ProfileError(f"w: expected a finite number or None, got {w!r}")
+            raise ProfileError(f"w: expected a finite number or None, got {w!r}", parameter="w")
     if band[1] < 2.0 * band[0]:
-        raise ProfileError(f"band: expected at least one octave, got {band[0]:g}-{band[1]:g}")
+        raise ProfileError(
+            f"band: expected at least one octave, got {band[0]:g}-{band[1]:g}", parameter="band"
+        )
     used = _band_used(spectrum, band)
     raw = fraction is None and spectrum.fraction is None
     estimator = estimator_of(spectrum)
@@ -236,7 +242,8 @@ def fit(
     if count < needed:
         raise ProfileError(
             f"fit: {count} value(s) with a PSD above 0 in {used[0]:.4g}-"
-            f"{used[1]:.4g} cycles/m; expected at least {needed}"
+            f"{used[1]:.4g} cycles/m; expected at least {needed}",
+            parameter="fit",
         )
     regression_of = regression.gamma_glm if raw else regression.band_glm
     params, interval = regression_of(sm, values, w, estimator)

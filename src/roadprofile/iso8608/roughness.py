@@ -57,7 +57,9 @@ def iri_response(n: Any, *, dx: float | None = None) -> np.ndarray:
 
     n = np.asarray(n, dtype=np.float64)
     if not np.isfinite(n).all() or (n < 0).any():
-        raise ProfileError("n: expected finite spatial frequencies >= 0 in cycles/m")
+        raise ProfileError(
+            "n: expected finite spatial frequencies >= 0 in cycles/m", parameter="n"
+        )
     speed = quartercar.IRI_SPEED_KMH / 3.6
     if dx is None:
         a, b = quartercar.ode()
@@ -81,9 +83,13 @@ def _positive_array(value: Any, name: str, quantity: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"{name}: expected {quantity}, got {value!r:.60}") from exc
+        raise ProfileError(
+            f"{name}: expected {quantity}, got {value!r:.60}", parameter=name
+        ) from exc
     if not (np.isfinite(array).all() and (array > 0).all()):
-        raise ProfileError(f"{name}: expected positive finite {quantity}, got {value!r:.60}")
+        raise ProfileError(
+            f"{name}: expected positive finite {quantity}, got {value!r:.60}", parameter=name
+        )
     return array
 
 
@@ -91,9 +97,11 @@ def _finite_array(value: Any, name: str) -> np.ndarray:
     try:
         array = np.asarray(value, dtype=np.float64)
     except (TypeError, ValueError) as exc:
-        raise ProfileError(f"{name}: expected a number, got {value!r:.60}") from exc
+        raise ProfileError(
+            f"{name}: expected a number, got {value!r:.60}", parameter=name
+        ) from exc
     if not np.isfinite(array).all():
-        raise ProfileError(f"{name}: expected finite numbers, got {value!r:.60}")
+        raise ProfileError(f"{name}: expected finite numbers, got {value!r:.60}", parameter=name)
     return array
 
 
@@ -118,7 +126,8 @@ def _iri_band(band: Any, dx: float | None) -> tuple[float, float]:
     if lo >= nyquist:
         raise ProfileError(
             f"band: {lo:g}-{hi:g} cycles/m lies above the Nyquist frequency "
-            f"{nyquist:g} cycles/m of dx = {dx:g} m"
+            f"{nyquist:g} cycles/m of dx = {dx:g} m",
+            parameter="band",
         )
     if hi > nyquist * (1 + 1e-9):
         warnings.warn(

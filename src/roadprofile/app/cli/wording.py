@@ -24,15 +24,9 @@ from roadprofile.profile import ProfileError
 
 __all__ = ["UNCONVERTED", "UsageError", "error_text", "option_wording", "warning_text"]
 
-#: The library modules whose errors do not carry their `parameter` and `mentions` yet, and
-#: whose warnings name keywords: their messages are reworded by `option_wording`, as a
-#: whole. Remove a module once it is converted.
-UNCONVERTED = (
-    "roadprofile.iso8608",
-    "roadprofile.passes",
-    "roadprofile.app.analysis",
-    "roadprofile.app.report",
-)
+#: The library modules a warning of which still names a library keyword: their messages
+#: are reworded by `option_wording`, as a whole. Remove a module once it is converted.
+UNCONVERTED = ("roadprofile.passes",)  # its max_shift warning names the keyword
 
 
 class UsageError(ProfileError):
