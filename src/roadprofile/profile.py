@@ -60,8 +60,13 @@ class Kept:
 def _read_only_copy(values: Any, what: str) -> np.ndarray:
     if isinstance(values, Kept):
         kept = values.array
-        # an array that owns its memory (no writable base behind it), as it is
-        if kept.dtype == np.float64 and kept.base is None and kept.flags.c_contiguous:
+        # an array that owns its memory, or a contiguous view of a read-only array that
+        # does (a segment of a profile): no writable base behind it, as it is
+        base = kept.base
+        owned = base is None or (
+            isinstance(base, np.ndarray) and base.base is None and not base.flags.writeable
+        )
+        if kept.dtype == np.float64 and owned and kept.flags.c_contiguous:
             kept.setflags(write=False)
             return kept
         values = kept
@@ -292,7 +297,7 @@ class Profile:
                 f"segment({start:g}, {stop:g}): fewer than 2 samples of {self!r} lie in it"
             )
         return self.derive(
-            self._elevation[i0 : i1 + 1],
+            Kept(self._elevation[i0 : i1 + 1]),  # a read-only view: no copy
             start=self._start + i0 * self._dx,
             step=f"segment {start:g} m to {stop:g} m",
         )

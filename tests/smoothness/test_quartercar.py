@@ -236,3 +236,24 @@ def test_analyze_runs_the_quarter_car_once_per_track(simulations):
     analyze(passes, ride=False, smoothness=True)
     assert sum(1 for _, is_golden in simulations if not is_golden) == 1  # the RN's car
     assert sum(1 for name, is_golden in simulations if is_golden and name) == len(passes) + 1
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["analyze", "--missing", "-9999", "--gaps", "interpolate"],
+        ["iri", "--missing", "-9999", "--gaps", "interpolate", "--segment", "100"],
+        ["smoothness"],
+    ],
+    ids=["analyze", "iri", "smoothness"],
+)
+def test_a_two_track_command_runs_the_golden_car_once_per_track_and_once_for_the_hri(
+    simulations, cli, argv
+):
+    """LEFT and RIGHT once each (IRI, segments, MRI, continuous IRI and localized
+    roughness share the run), and the HRI's averaged path once (overall and per segment)."""
+    argv = [*argv, str(rp.datasets.two_track_path())] if argv[0] != "smoothness" else argv
+    code, _, err = cli(*argv)
+    assert code == 0, err
+    golden = [name for name, is_golden in simulations if is_golden]
+    assert len(golden) == 3  # before the analyses shared their runs: 8 to 12

@@ -89,20 +89,19 @@ def pair_of(left: Analysis, right: Analysis, *, segment_length: float | None = N
     """
     import pandas as pd
 
-    import roadprofile as rp
+    from roadprofile.smoothness.iri import hri_summary, mri_summary
 
     interval = left.iri_segment_length if segment_length is None else segment_length
     a, b = left.road, right.road
-    mri = rp.mri(a, b, segment_length=interval)
+    mri = mri_summary(a, b, segment_length=interval)  # overall and per segment, one run
+    hri = hri_summary(a, b, segment_length=interval)
     return TwoTrack(
         left=left.track or "left",
         right=right.track or "right",
         iri={left.track or "left": left.iri, right.track or "right": right.iri},
-        mri=float(rp.mri(a, b)),
-        hri=float(rp.hri(a, b)),
-        segments=pd.DataFrame(
-            {"mri_m_per_km": mri, "hri_m_per_km": rp.hri(a, b, segment_length=interval)}
-        ),
+        mri=float(mri.overall),
+        hri=float(hri.overall),
+        segments=pd.DataFrame({"mri_m_per_km": mri.segments, "hri_m_per_km": hri.segments}),
         sweep=_two_track_sweep(left, right),
     )
 

@@ -114,15 +114,19 @@ def _pair(names, tracks: Mapping[str, Profile], speed_kmh: float, segment_length
 
     import roadprofile as rp
     from roadprofile.gaps import filled_fraction, filled_length, merged
+    from roadprofile.smoothness.iri import hri_summary, mri_summary
 
     left, right = tracks[names[0]], tracks[names[1]]
     options = {"speed_kmh": speed_kmh}
-    mri, hri = rp.mri(left, right, **options), rp.hri(left, right, **options)
     either = merged(left, right)
     segments = None
-    if segment_length is not None:
+    if segment_length is None:
+        mri, hri = rp.mri(left, right, **options), rp.hri(left, right, **options)
+    else:  # overall and per segment from one run of the averaged path (the HRI's)
         per = {"segment_length": segment_length, **options}
-        mri_s, hri_s = rp.mri(left, right, **per), rp.hri(left, right, **per)
+        mri_both, hri_both = mri_summary(left, right, **per), hri_summary(left, right, **per)
+        mri, hri = mri_both.overall, hri_both.overall
+        mri_s, hri_s = mri_both.segments, hri_both.segments
         segments = pd.DataFrame(
             {
                 "mri_m_per_km": mri_s.to_numpy(),

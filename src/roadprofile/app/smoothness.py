@@ -137,6 +137,7 @@ def smoothness(
 
     import roadprofile as rp
     from roadprofile.gaps import filled_fraction, merged
+    from roadprofile.smoothness.iri import hri_summary, mri_summary
 
     if blanking_band is None:
         blanking_band = _default("blanking_band")
@@ -168,18 +169,19 @@ def smoothness(
     if pair is not None:
         left, right = tracks[pair[0]], tracks[pair[1]]
         per = {"segment_length": min(float(segment_length), left.length, right.length)}
-        mri = rp.mri(left, right, **per)
+        mri_both, hri_both = mri_summary(left, right, **per), hri_summary(left, right, **per)
+        mri = mri_both.segments
         pair_result = TwoTrack(
             left=pair[0],
             right=pair[1],
-            mri=float(rp.mri(left, right)),
-            hri=float(rp.hri(left, right)),
+            mri=float(mri_both.overall),
+            hri=float(hri_both.overall),
             ride_number=float(rp.ride_number(left, right=right)),
             filled_fraction=_pair_filled(merged(left, right), left),
             segments=pd.DataFrame(
                 {
                     "mri_m_per_km": mri,
-                    "hri_m_per_km": rp.hri(left, right, **per).reindex(mri.index),
+                    "hri_m_per_km": hri_both.segments.reindex(mri.index),
                     "ride_number": rp.ride_number(left, right=right, **per).reindex(mri.index),
                     "filled_fraction": filled_fraction(merged(left, right), mri.index),
                 }

@@ -15,6 +15,7 @@ from roadprofile.app.cli.options import DEFAULT_SPEEDS, DETREND_OPTIONS, REPORT_
 from roadprofile.app.cli.output import tell
 from roadprofile.app.cli.status import ExitStatus
 from roadprofile.app.cli.wording import UsageError
+from roadprofile.smoothness import one_run_per_road
 
 __all__ = ["run_analyze", "run_report", "thresholds"]
 
@@ -63,6 +64,7 @@ def thresholds(args: argparse.Namespace):
     return Thresholds(**{k: v for k, v in limits.items() if v is not None})
 
 
+@one_run_per_road  # the tracks' analyses and their pair's MRI/HRI share the runs
 def _analysis(args: argparse.Namespace, *, ride: bool):
     """(analyses, source): one analysis per track (of a file's channels), the first the
     left wheel path of a pair, with the pair's MRI and HRI and, for a report, smoothness."""
