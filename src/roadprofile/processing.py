@@ -3,7 +3,26 @@
 `Step` is an entry of `Profile.history` (and `Spectrum.history`): its text is what the
 history shows, and it also carries the public function that took the step, the function's
 arguments and the library's version, as ObsPy's ``_add_processing_info`` records a trace's
-processing. `records` is the decorator every public processing function wears.
+processing. `records` is the decorator every public processing function wears (functions
+and methods alike: ``Profile.segment`` records ``"roadprofile.Profile.segment"``).
+
+Who a step belongs to:
+
+- a step a profile came with (the history of a profile, or spectrum, the function took,
+  ``self`` included) keeps its own record;
+- a step a public function called inside another one recorded keeps that record (the
+  innermost public function that took it names it: `read_passes` leaves each profile's
+  steps to the `read` of its file);
+- a step read back from a file (a CSV ``# history:`` line, an ERD ``HISTORY`` line, an
+  OpenCRG comment) is an earlier step, taken by whatever made the file: `read` makes it a
+  `Step` with an empty ``function`` (and no arguments or version), its text as the file
+  has it, and records only the steps it takes itself (``read csv file ...``, the units
+  assumed, the gaps filled, ...);
+- every other new entry is a step of the decorated function.
+
+Recording costs a few microseconds a call, whatever the size of the profile: the
+signature is read once, when the function is decorated; a profile is given its new history
+without its samples being copied or checked again (`Profile.with_history`).
 """
 
 from __future__ import annotations
@@ -16,7 +35,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
-__all__ = ["Step", "records", "stamp"]
+__all__ = ["Step", "earlier", "records", "stamp"]
 
 #: Longest argument value a step shows (longer ones are cut, as ObsPy cuts them)
 ARGUMENT_CHARS = 60
@@ -61,6 +80,13 @@ class Step(str):
         )
         return step
 
+    @classmethod
+    def _made(cls, text: str, function: str, arguments: MappingProxyType, version: str) -> Step:
+        """A step of `function` whose read-only `arguments` the steps of one call share."""
+        step = str.__new__(cls, text)
+        step.__dict__.update(function=function, arguments=arguments, version=version)
+        return step
+
     def __setattr__(self, name: str, value: Any) -> None:
         raise AttributeError(f"Step is read-only: cannot set {name!r}")
 
@@ -74,15 +100,53 @@ class Step(str):
         return f"roadprofile {self.version}: {call}" if self.function else str(self)
 
 
+_NO_ARGUMENTS: MappingProxyType = MappingProxyType({})
+
+
+def earlier(history: Iterable[str]) -> tuple[Step, ...]:
+    """Steps read back from a file, taken before by whatever wrote it: `Step` s with an
+    empty ``function`` (no arguments, no version), the text as the file has it, so that the
+    function that reads them (`roadprofile.read`) does not claim them.
+    """
+    return tuple(
+        step if isinstance(step, Step) else Step._made(str(step), "", _NO_ARGUMENTS, "")
+        for step in history
+    )
+
+
+def _data_types() -> tuple[type, ...]:
+    """(Profile, Spectrum): the values that carry a history, imported on first use (this
+    module is imported by theirs, and decorates `Profile`'s own methods)."""
+    global _DATA, _VERSION
+    if _DATA is None:
+        from roadprofile import __version__
+        from roadprofile.profile import Profile
+        from roadprofile.spectrum import Spectrum
+
+        _DATA, _VERSION = (Profile, Spectrum), __version__
+    return _DATA
+
+
+_DATA: tuple[type, ...] | None = None
+_VERSION = ""
+
+
+_PLAIN = frozenset({int, float, str, bool, type(None)})
+
+
 def shown(value: Any) -> str:
     """An argument as a step records it: data by kind and size, the rest by its repr."""
-    from roadprofile.profile import Profile
-
-    if isinstance(value, Profile):
+    if type(value) in _PLAIN:  # most settings: shown by their repr, at once
+        text = repr(value)
+        return text if len(text) <= ARGUMENT_CHARS else text[: ARGUMENT_CHARS - 3] + "..."
+    profile, spectrum = _data_types()
+    if isinstance(value, profile):
         return f"<Profile {value.name!r}: {value.n} samples>"
+    if isinstance(value, spectrum):
+        return f"<Spectrum {value.name!r}: {value.n.size} points>"
     if isinstance(value, np.ndarray):
         return f"<array {value.dtype} {value.shape}>"
-    if isinstance(value, list | tuple) and any(isinstance(v, Profile) for v in value):
+    if isinstance(value, list | tuple) and any(isinstance(v, profile) for v in value):
         return f"<{len(value)} profiles>"
     text = repr(value)
     return text if len(text) <= ARGUMENT_CHARS else text[: ARGUMENT_CHARS - 3] + "..."
@@ -116,42 +180,85 @@ def stamp(result: Any, function: str, arguments: Mapping[str, str], inputs=()) -
     -------
     The same kind of value. A `Profile` shares its samples with `result` (no copy).
     """
-    from roadprofile import __version__
-    from roadprofile.profile import Profile
-    from roadprofile.spectrum import Spectrum
+    frozen = MappingProxyType(dict(arguments))
+    return _stamp(result, function, lambda: frozen, tuple(inputs))
 
-    inputs = tuple(inputs)
+
+def _stamp(result: Any, function: str, arguments: Callable[[], MappingProxyType], inputs):
+    """`stamp`, the arguments made (by `arguments()`) only if a step needs them, once."""
+    data = _data_types()
+    made: list[MappingProxyType] = []
 
     def one(item):
-        if isinstance(item, Profile | Spectrum):
-            history = item.history
-            first = _inherited(history, inputs)
-            new = tuple(
-                entry
-                if i < first or isinstance(entry, Step)
-                else Step(entry, function, arguments, __version__)
-                for i, entry in enumerate(history)
-            )
-            return item.with_history(new) if _plain(new, history) else item
-        return item
+        if not isinstance(item, data):
+            return item
+        history = item.history
+        new = None
+        for i in range(_inherited(history, inputs), len(history)):
+            if not isinstance(history[i], Step):
+                if new is None:  # the first new step: the record is made, once
+                    new = list(history)
+                    if not made:
+                        made.append(arguments())
+                new[i] = Step._made(history[i], function, made[0], _VERSION)
+        return item if new is None else item.with_history(new)
 
-    if isinstance(result, tuple):
-        return type(result)(one(item) for item in result) if _is_plain(result) else result
+    if isinstance(result, data):
+        return one(result)
+    if type(result) is tuple:  # a plain tuple of results (not a named tuple or record)
+        return tuple(one(item) for item in result)
     if isinstance(result, list):
         return [one(item) for item in result]
     if isinstance(result, dict):
         return {key: one(item) for key, item in result.items()}
-    return one(result)
+    return result
 
 
-def _plain(new: tuple[str, ...], old: tuple[str, ...]) -> bool:
-    """True when `new` holds a `Step` where `old` held plain text (equal as strings)."""
-    return any(type(a) is not type(b) for a, b in zip(new, old, strict=True))
+_POSITIONAL = (inspect.Parameter.POSITIONAL_ONLY, inspect.Parameter.POSITIONAL_OR_KEYWORD)
 
 
-def _is_plain(result: tuple) -> bool:
-    """A plain tuple of results (not a named tuple or a dataclass-like record)."""
-    return type(result) is tuple
+class _Binding:
+    """A function's signature read once: the arguments of a call, given or default, in its
+    order (what ``signature.bind(...).apply_defaults()`` gives, at a fraction of its cost).
+
+    Only calls the function took are bound (the wrapper calls the function first), so the
+    arguments fit the signature and are not checked again.
+    """
+
+    __slots__ = ("parameters", "names")
+
+    def __init__(self, signature: inspect.Signature) -> None:
+        self.parameters = tuple(
+            (p.name, p.kind, p.default) for p in signature.parameters.values()
+        )
+        self.names = frozenset(
+            p.name for p in signature.parameters.values()
+            if p.kind is not inspect.Parameter.POSITIONAL_ONLY
+        )
+
+    def values(self, args: tuple, kwargs: dict) -> list[tuple[str, Any]]:
+        """(name, value) of each parameter; a ``**kwargs`` parameter's items one by one."""
+        bound = []
+        given = len(args)
+        used = 0
+        for name, kind, default in self.parameters:
+            if kind in _POSITIONAL:
+                if used < given:
+                    value = args[used]
+                    used += 1
+                elif kind is inspect.Parameter.POSITIONAL_OR_KEYWORD and name in kwargs:
+                    value = kwargs[name]
+                else:
+                    value = default
+            elif kind is inspect.Parameter.VAR_POSITIONAL:
+                value, used = args[used:], given
+            elif kind is inspect.Parameter.KEYWORD_ONLY:
+                value = kwargs.get(name, default)
+            else:  # VAR_KEYWORD
+                bound.extend((key, item) for key, item in kwargs.items() if key not in self.names)
+                continue
+            bound.append((name, value))
+        return bound
 
 
 def records(function: str | None = None) -> Callable[[F], F]:
@@ -160,14 +267,23 @@ def records(function: str | None = None) -> Callable[[F], F]:
     Parameters
     ----------
     function : str, optional
-        The public name the step records; default ``"roadprofile." + the function's name``.
+        The public name the step records; default ``"roadprofile."`` + the function's
+        qualified name (``"roadprofile.detrend"``, ``"roadprofile.Profile.segment"``).
 
     Returns
     -------
     callable
         The decorator. The wrapped function behaves and returns exactly as before; each
         history entry its result gained becomes a `Step` naming the function, its
-        arguments (as `shown` shows them, the profiles it took left out) and the version.
+        arguments (as `shown` shows them, every setting, given or default; the profiles
+        and spectra it took, ``self`` included, left out: their histories are inherited,
+        not this step's) and the version.
+
+    Notes
+    -----
+    The signature is read when the function is decorated, and the arguments are shown
+    only for a result that gained a step: a call costs a few microseconds more, whatever
+    the size of its profiles, whose samples are neither copied nor checked again.
 
     References
     ----------
@@ -176,30 +292,28 @@ def records(function: str | None = None) -> Callable[[F], F]:
     """
 
     def decorate(func: F) -> F:
-        from roadprofile.profile import Profile
-
-        signature = inspect.signature(func)
-        public = function or f"roadprofile.{func.__name__}"
+        binding = _Binding(inspect.signature(func))
+        public = function or f"roadprofile.{func.__qualname__}"
 
         @functools.wraps(func)
         def wrapper(*args, **kwargs):
             result = func(*args, **kwargs)
-            bound = signature.bind(*args, **kwargs)
-            bound.apply_defaults()  # the record says every setting, given or default
-            arguments, inputs = {}, []
-            for name, value in bound.arguments.items():
-                kind = signature.parameters[name].kind
-                values = value.values() if kind is inspect.Parameter.VAR_KEYWORD else [value]
-                for item in values:
-                    if isinstance(item, Profile):
-                        inputs.append(item.history)
-                    elif isinstance(item, list | tuple):
-                        inputs.extend(p.history for p in item if isinstance(p, Profile))
-                if kind is inspect.Parameter.VAR_KEYWORD:
-                    arguments.update((key, shown(item)) for key, item in value.items())
-                elif not isinstance(value, Profile):
-                    arguments[name] = shown(value)
-            return stamp(result, public, arguments, inputs)
+            data = _data_types()
+            profile = data[0]
+            bound = binding.values(args, kwargs)
+            inputs = []
+            for _, value in bound:
+                if isinstance(value, data):
+                    inputs.append(value.history)
+                elif isinstance(value, list | tuple):
+                    inputs.extend(p.history for p in value if isinstance(p, profile))
+
+            def arguments() -> MappingProxyType:
+                return MappingProxyType(
+                    {name: shown(value) for name, value in bound if not isinstance(value, data)}
+                )
+
+            return _stamp(result, public, arguments, inputs)
 
         return wrapper  # type: ignore[return-value]
 

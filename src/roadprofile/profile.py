@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from roadprofile.processing import records
+
 __all__ = ["Profile", "ProfileError"]
 
 
@@ -221,11 +223,24 @@ class Profile:
         )
 
     def with_history(self, history: Iterable[str]) -> Profile:
-        """This profile (the same samples, shared read-only) with another `history`."""
-        return Profile(
-            Kept(self._elevation), self._dx, self._start, self._name, self._meta,
-            history=history,
-        )
+        """This profile (the same samples, shared read-only) with another `history`.
+
+        The samples and header are this profile's, checked already: they are neither
+        copied nor checked again, so this costs the same for any number of samples.
+        """
+        profile = object.__new__(Profile)
+        profile._elevation = self._elevation
+        profile._dx = self._dx
+        profile._start = self._start
+        profile._name = self._name
+        profile._meta = self._meta
+        steps = tuple(history)
+        for step in steps:
+            if not isinstance(step, str):
+                steps = tuple(s if isinstance(s, str) else str(s) for s in steps)
+                break
+        profile._history = steps
+        return profile
 
     def to_frame(self):
         """The samples as a DataFrame with columns ``distance_m``, ``elevation_m``."""
@@ -235,6 +250,7 @@ class Profile:
             {"distance_m": np.array(self.distance), "elevation_m": np.array(self._elevation)}
         )
 
+    @records("roadprofile.Profile.segment")
     def segment(self, start: float, stop: float) -> Profile:
         """The samples with ``start <= distance <= stop`` [m], as a new profile.
 
@@ -256,6 +272,7 @@ class Profile:
             step=f"segment {start:g} m to {stop:g} m",
         )
 
+    @records("roadprofile.Profile.resample")
     def resample(self, dx: float) -> Profile:
         """The profile linearly interpolated onto a new spacing `dx` [m].
 

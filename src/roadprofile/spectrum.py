@@ -7,7 +7,7 @@ scipy.signal's Welch or periodogram estimator; `Spectrum` holds it, with octave 
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import Any
 
@@ -126,8 +126,15 @@ class Spectrum:
         object.__setattr__(self, "history", history)
 
     def with_history(self, history) -> Spectrum:
-        """This spectrum with another `history` (the arrays shared, read-only)."""
-        return replace(self, history=tuple(history))
+        """This spectrum with another `history` (the arrays shared, read-only, not checked
+        again)."""
+        spectrum = object.__new__(Spectrum)
+        spectrum.__dict__.update(self.__dict__)
+        steps = (history,) if isinstance(history, str) else history
+        object.__setattr__(
+            spectrum, "history", tuple(s if isinstance(s, str) else str(s) for s in steps)
+        )
+        return spectrum
 
     def __repr__(self) -> str:
         kind = f"1/{self.fraction} octave bands" if self.fraction else "FFT grid"
@@ -174,6 +181,7 @@ class Spectrum:
             columns["bin_count"] = np.array(self.bin_count)
         return pd.DataFrame(columns)
 
+    @records("roadprofile.Spectrum.octave")
     def octave(self, fraction: int = 3) -> Spectrum:
         """Band averages of Gd over octave or one-third octave bands.
 

@@ -20,11 +20,13 @@ from roadprofile.io.opening import is_stream, open_source, pass_files
 from roadprofile.io.reading import fill_options, named_error, read_all_channels, read_profile
 from roadprofile.io.registry import FORMATS
 from roadprofile.io.writing import write_profiles
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["read", "read_channels", "write", "read_passes", "FORMATS", "MAX_GAP"]
 
 
+@records()
 def read(
     path: str | os.PathLike | BinaryIO,
     *,
@@ -179,6 +181,7 @@ def read(
             raise named from exc
 
 
+@records()
 def read_channels(
     path: str | os.PathLike | BinaryIO,
     *,
@@ -309,6 +312,7 @@ def write(
     return write_profiles(profile, path, format, options)
 
 
+@records()
 def read_passes(
     paths_or_directory: str | os.PathLike | Iterable[str | os.PathLike],
     *,

@@ -12,6 +12,7 @@ import numpy as np
 from roadprofile.io.assemble import GAPS, IMPLAUSIBLE, check_missing, to_profile
 from roadprofile.io.registry import format_for_reading
 from roadprofile.io.units import assumed_units, merge_notes
+from roadprofile.processing import earlier
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["fill_options", "read_profile", "read_all_channels", "named_error"]
@@ -135,5 +136,8 @@ def read_profile(source, path, name, format, options, dx, checks, stream) -> Pro
         raw = fmt.reader(path, source, **{k: options[k] for k in _OPTIONS if k in fmt.options})
         raw.meta["units_assumed"] = assumed_units(raw.notes)
         raw.meta.setdefault("header", {})
-        history = [*raw.history, f"read {fmt.name} file {path.name}", *merge_notes(raw.notes)]
+        # the history the file records is of earlier steps, not of this read (processing)
+        history = [
+            *earlier(raw.history), f"read {fmt.name} file {path.name}", *merge_notes(raw.notes)
+        ]
         return to_profile(raw, path=path, dx=dx, history=history, name=name, **checks)

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 import pandas as pd
 
+from roadprofile.processing import records
 from roadprofile.profile import Profile
 from roadprofile.smoothness import quartercar
 
@@ -95,6 +96,7 @@ def _per_segment(profile: Profile, rectified: np.ndarray, k: int, segment_length
     return pd.Series(means, index=intervals, name="iri_m_per_km")
 
 
+@records("roadprofile.smoothness.iri.iri_filter")
 def iri_filter(profile: Profile, *, speed_kmh: float = 80.0) -> Profile:
     """The IRI-filtered profile: the Golden Car's suspension rate Z1 - Z3, in slope units.
 

@@ -14,6 +14,7 @@ import pandas as pd
 
 from roadprofile import gaps, unitsystem
 from roadprofile.checks import checked_profile
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness.straightedge import base_samples, gaps_under
 from roadprofile.smoothness.stretches import runs, stretch_table
@@ -96,6 +97,7 @@ def _wheels(wheels) -> np.ndarray:
     return positions
 
 
+@records("roadprofile.smoothness.profilograph.trace")
 def trace(profile: Profile, *, wheels="california") -> Profile:
     """The profilograph trace: the recorder wheel's height above the frame's reference.
 

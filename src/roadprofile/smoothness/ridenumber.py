@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 
 from roadprofile.checks import positive
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness import quartercar
 from roadprofile.unitsystem import check_units, convert
@@ -50,6 +51,7 @@ def _run(profile, *, speed_kmh: float, car, base_length: float) -> tuple[np.ndar
     )
 
 
+@records("roadprofile.smoothness.ridenumber.rn_filter")
 def rn_filter(
     profile: Profile,
     *,

@@ -15,6 +15,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile.checks import checked_profile, positive
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["SHAPES", "add_event"]
@@ -107,6 +108,7 @@ def _height(shape: str, value: Any, length: float) -> float:
     return height
 
 
+@records()
 def add_event(profile: Profile, shape: str, *, at: float, height: float, length: float) -> Profile:
     """The profile with a discrete event of a named shape added to its elevations.
 

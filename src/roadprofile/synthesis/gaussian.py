@@ -11,6 +11,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile import iso8608
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.spectrum import Spectrum
 from roadprofile.synthesis.harmonics import (
@@ -58,6 +59,7 @@ def _by_sines(count: int, k: np.ndarray, amplitude: np.ndarray, phase: np.ndarra
 METHODS = {"ifft": _by_ifft, "sines": _by_sines}
 
 
+@records()
 def synthesize(
     road_class: str | None = None,
     *,

@@ -58,7 +58,7 @@ def _target(road_class, gd_n0, spectrum, w, band):
         warnings.warn(
             f"synthesize: the spectrum covers {n[0]:.4g}-{n[-1]:.4g} cycles/m only; the band "
             f"{lo:g}-{hi:g} cycles/m is cut to it (no extrapolation)",
-            stacklevel=4,
+            stacklevel=5,  # the caller of synthesize(_tracks), past its @records frame
         )
     lo, hi = max(lo, n[0]), min(hi, n[-1])
     if lo >= hi:
@@ -105,7 +105,7 @@ def _harmonics(count: int, dx: float, knots: np.ndarray, values: np.ndarray):
             f"synthesize: {count} samples at dx={dx:g} m resolve {lowest:.4g}-"
             f"{highest:.4g} cycles/m; the band {knots[0]:.4g}-{knots[-1]:.4g} "
             f"cycles/m is cut to {lo:.4g}-{hi:.4g}",
-            stacklevel=4,
+            stacklevel=5,  # the caller of synthesize(_tracks), past its @records frame
         )
     k_first = max(int(np.floor(lo / dn + 0.5)), 1)
     k_last = min(int(np.ceil(hi / dn - 0.5)), k_max)

@@ -18,6 +18,7 @@ import numpy as np
 
 from roadprofile import iso8608
 from roadprofile.checks import finite, positive
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.synthesis import coherence as models
 from roadprofile.synthesis.gaussian import synthesize
@@ -112,6 +113,7 @@ def _section_roads(gd_n0, w, span, dx, stream, band, track_width, coherence):
     return tuple(track.elevation for track in pair), pair[0].meta["coherence"]
 
 
+@records()
 def synthesize_sections(
     sections: Any,
     *,

@@ -13,6 +13,7 @@ import numpy as np
 
 from roadprofile import iso8608
 from roadprofile.checks import positive
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.spectrum import Spectrum
 from roadprofile.synthesis import coherence as models
@@ -44,6 +45,7 @@ def _coherence(coherence: Any, plan: Harmonics, spectrum, track_width: float):
     return models.checked(models.MODELS[coherence](n, track_width, plan.w), n), coherence
 
 
+@records()
 def synthesize_tracks(
     road_class: str | None = None,
     *,
