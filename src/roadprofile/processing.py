@@ -37,7 +37,8 @@ import numpy as np
 
 __all__ = ["Step", "earlier", "records", "stamp"]
 
-#: Longest argument value a step shows (longer ones are cut, as ObsPy cuts them)
+#: Longest argument value a step shows (longer ones are cut in the middle; ObsPy cuts
+#: them too)
 ARGUMENT_CHARS = 60
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -54,7 +55,8 @@ class Step(str):
         The public function that took the step, e.g. ``"roadprofile.detrend"``; empty
         for a step recorded by hand or read back from a file.
     arguments : mapping of str to str, optional
-        The function's arguments, each shown by its ``repr`` (cut to `ARGUMENT_CHARS`);
+        The function's arguments, each shown by its ``repr`` (cut to `ARGUMENT_CHARS`,
+        in the middle);
         profiles and arrays are shown by their name and size, not their samples.
     version : str, default ""
         ``roadprofile.__version__`` of the library that took the step.
@@ -137,8 +139,7 @@ _PLAIN = frozenset({int, float, str, bool, type(None)})
 def shown(value: Any) -> str:
     """An argument as a step records it: data by kind and size, the rest by its repr."""
     if type(value) in _PLAIN:  # most settings: shown by their repr, at once
-        text = repr(value)
-        return text if len(text) <= ARGUMENT_CHARS else text[: ARGUMENT_CHARS - 3] + "..."
+        return _cut(repr(value))
     profile, spectrum = _data_types()
     if isinstance(value, profile):
         return f"<Profile {value.name!r}: {value.n} samples>"
@@ -148,8 +149,16 @@ def shown(value: Any) -> str:
         return f"<array {value.dtype} {value.shape}>"
     if isinstance(value, list | tuple) and any(isinstance(v, profile) for v in value):
         return f"<{len(value)} profiles>"
-    text = repr(value)
-    return text if len(text) <= ARGUMENT_CHARS else text[: ARGUMENT_CHARS - 3] + "..."
+    return _cut(repr(value))
+
+
+def _cut(text: str) -> str:
+    """`text`, if longer than `ARGUMENT_CHARS`, cut in the middle: its start and its end
+    kept (a path keeps its file name)."""
+    if len(text) <= ARGUMENT_CHARS:
+        return text
+    head = (ARGUMENT_CHARS - 3) // 2
+    return f"{text[:head]}...{text[len(text) - (ARGUMENT_CHARS - 3 - head):]}"
 
 
 def _inherited(history: tuple[str, ...], inputs: Iterable[tuple[str, ...]]) -> int:
