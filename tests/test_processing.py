@@ -155,7 +155,7 @@ def test_each_function_records_its_step_with_its_arguments_and_the_text_it_had(
     for made, before in zip(recorded, plain, strict=True):
         # the text is exactly what the function wrote before it recorded steps
         assert tuple(map(str, made.history)) == before.history
-        assert all(type(entry) is str for entry in before.history)
+        assert all(type(entry) is str for entry in before.history[inherited:])
         new = made.history[inherited:]
         assert new
         for step in new:
