@@ -86,7 +86,8 @@ class Step(str):
     def _made(cls, text: str, function: str, arguments: MappingProxyType, version: str) -> Step:
         """A step of `function` whose read-only `arguments` the steps of one call share."""
         step = str.__new__(cls, text)
-        step.__dict__.update(function=function, arguments=arguments, version=version)
+        record = step.__dict__
+        record["function"], record["arguments"], record["version"] = function, arguments, version
         return step
 
     def __setattr__(self, name: str, value: Any) -> None:
