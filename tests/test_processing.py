@@ -293,3 +293,19 @@ def test_a_warning_of_a_recorded_function_names_its_caller():
     with pytest.warns(UserWarning, match="the band") as caught:
         rp.synthesize("B", length=20.0, dx=0.5, seed=1)
     assert caught[0].filename == __file__
+
+
+def test_recording_a_read_imports_nothing_more(csv_file):
+    # a fresh process (a survey's worker, the benchmark's reads) pays for what it imports
+    import subprocess
+    import sys
+
+    code = (
+        "import sys, roadprofile as rp; p = rp.read(sys.argv[1]); "
+        "assert p.history[-1].function == 'roadprofile.read'; "
+        "print(sorted(m for m in ('roadprofile.spectrum', 'scipy') if m in sys.modules))"
+    )
+    done = subprocess.run(
+        [sys.executable, "-c", code, str(csv_file)], capture_output=True, text=True, check=True
+    )
+    assert done.stdout.strip() == "[]"

@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import sys
 from collections.abc import Callable, Iterable, Mapping
 from types import MappingProxyType
 from typing import Any, TypeVar
@@ -118,15 +119,17 @@ def earlier(history: Iterable[str]) -> tuple[Step, ...]:
 
 
 def _data_types() -> tuple[type, ...]:
-    """(Profile, Spectrum): the values that carry a history, imported on first use (this
-    module is imported by theirs, and decorates `Profile`'s own methods)."""
+    """(Profile, Spectrum), the values that carry a history; (Profile,) until
+    `roadprofile.spectrum` is imported (by whom needs it: a `read` does not import it, a
+    fresh process would pay milliseconds for it). This module is imported by theirs, and
+    decorates `Profile`'s own methods: the classes are looked up on first use."""
     global _DATA, _VERSION
-    if _DATA is None:
+    if _DATA is None or len(_DATA) == 1:
         from roadprofile import __version__
         from roadprofile.profile import Profile
-        from roadprofile.spectrum import Spectrum
 
-        _DATA, _VERSION = (Profile, Spectrum), __version__
+        spectrum = getattr(sys.modules.get("roadprofile.spectrum"), "Spectrum", None)
+        _DATA, _VERSION = ((Profile,) if spectrum is None else (Profile, spectrum)), __version__
     return _DATA
 
 
@@ -141,10 +144,11 @@ def shown(value: Any) -> str:
     """An argument as a step records it: data by kind and size, the rest by its repr."""
     if type(value) in _PLAIN:  # most settings: shown by their repr, at once
         return _cut(repr(value))
-    profile, spectrum = _data_types()
+    data = _data_types()
+    profile = data[0]
     if isinstance(value, profile):
         return f"<Profile {value.name!r}: {value.n} samples>"
-    if isinstance(value, spectrum):
+    if isinstance(value, data[1:]):
         return f"<Spectrum {value.name!r}: {value.n.size} points>"
     if isinstance(value, np.ndarray):
         return f"<array {value.dtype} {value.shape}>"
