@@ -124,12 +124,15 @@ def _data_types() -> tuple[type, ...]:
     fresh process would pay milliseconds for it). This module is imported by theirs, and
     decorates `Profile`'s own methods: the classes are looked up on first use."""
     global _DATA, _VERSION
-    if _DATA is None or len(_DATA) == 1:
+    if _DATA is None:
         from roadprofile import __version__
         from roadprofile.profile import Profile
 
+        _DATA, _VERSION = (Profile,), __version__
+    if len(_DATA) == 1:
         spectrum = getattr(sys.modules.get("roadprofile.spectrum"), "Spectrum", None)
-        _DATA, _VERSION = ((Profile,) if spectrum is None else (Profile, spectrum)), __version__
+        if spectrum is not None:
+            _DATA = (_DATA[0], spectrum)
     return _DATA
 
 
