@@ -46,8 +46,12 @@ def test_aligned_passes_of_other_passes_are_refused(passes):
 
 def test_a_two_track_pair_reads_as_the_dict_it_was():
     segments = pd.DataFrame({"mri_m_per_km": [1.0], "hri_m_per_km": [0.9]})
-    pair = TwoTrack("L", "R", {"L": 1.0, "R": 1.1}, 1.05, 0.9, segments, None)
+    pair = TwoTrack("L", "R", 1.05, 0.9, segments, iri={"L": 1.0, "R": 1.1})
     assert pair["mri"] == pair.mri == 1.05 and pair.get("sweep") is None
-    assert list(pair) == ["left", "right", "iri", "mri", "hri", "segments", "sweep"]
+    assert pair["iri"] == {"L": 1.0, "R": 1.1} and pair["ride_number"] is None
+    assert list(pair) == [
+        "left", "right", "mri", "hri", "segments", "iri", "ride_number", "filled_fraction",
+        "sweep",
+    ]
     with pytest.raises(KeyError):
         pair["nothing"]
