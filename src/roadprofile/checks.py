@@ -38,14 +38,16 @@ def positive(value: Any, name: str, quantity: str = "number") -> float:
     return number
 
 
-def finite(value: Any, name: str) -> float:
-    """`value` as a finite float, else `ProfileError` "name: expected a finite number"."""
+def finite(value: Any, name: str, quantity: str = "number") -> float:
+    """`value` as a finite float, else `ProfileError` "name: expected a finite quantity"."""
     try:
         number = float(value)
     except (TypeError, ValueError):
         number = math.nan
     if not math.isfinite(number):
-        raise ProfileError(f"{name}: expected a finite number, got {value!r}", parameter=name)
+        raise ProfileError(
+            f"{name}: expected a finite {quantity}, got {value!r}", parameter=name
+        )
     return number
 
 

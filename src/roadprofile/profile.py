@@ -304,18 +304,9 @@ class Profile:
         Linear interpolation does not low-pass filter: to go coarser without
         aliasing short wavelengths, filter first.
         """
-        try:
-            dx = float(dx)
-        except (TypeError, ValueError) as exc:
-            raise ProfileError(
-                f"dx: expected a positive spacing in metres, got {dx!r}",
-                parameter="dx",
-            ) from exc
-        if not np.isfinite(dx) or dx <= 0:
-            raise ProfileError(
-                f"dx: expected a positive spacing in metres, got {dx!r}",
-                parameter="dx",
-            )
+        from roadprofile.checks import positive  # checks imports this module
+
+        dx = positive(dx, "dx", "spacing in metres")
         count = int(np.floor(self.length / dx + 1e-9)) + 1
         if count < 2:
             raise ProfileError(

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from roadprofile.checks import positive
 from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
@@ -242,18 +243,7 @@ def _nperseg(profile: Profile, segment_length: float | None) -> int:
     extent = profile.n * profile.dx
     if segment_length is None:
         segment_length = min(DEFAULT_SEGMENT_LENGTH, extent / 2.0)
-    try:
-        segment_length = float(segment_length)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"segment_length: expected metres, got {segment_length!r}",
-            parameter="segment_length",
-        ) from exc
-    if not np.isfinite(segment_length) or segment_length <= 0:
-        raise ProfileError(
-            f"segment_length: expected a positive length [m], got {segment_length}",
-            parameter="segment_length",
-        )
+    segment_length = positive(segment_length, "segment_length", "length in metres")
     if segment_length > extent * (1 + 1e-9):
         raise ProfileError(
             f"segment_length: {segment_length:g} m is longer than the profile "

@@ -13,6 +13,7 @@ import numpy as np
 import pandas as pd
 from scipy import linalg, signal
 
+from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 from vehicle.halfcar import OUTPUTS, HalfCar, StateSpaceModel, speed_mps
 
@@ -81,16 +82,7 @@ def _output_step(natural: float, dt: Any) -> float:
     if dt is None:
         # the profile's own spacing in time, subdivided by an integer down to MAX_DT
         return natural / math.ceil(natural / MAX_DT - _TOL)
-    try:
-        value = float(dt)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"dt: expected a positive time step in s, got {dt!r}",
-            parameter="dt",
-        ) from exc
-    if not math.isfinite(value) or value <= 0:
-        raise ProfileError(f"dt: expected a positive time step in s, got {dt!r}", parameter="dt")
-    return value
+    return positive(dt, "dt", "time step in s")
 
 
 def _substeps(samples_per_step: float) -> int | None:

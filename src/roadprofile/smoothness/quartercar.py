@@ -16,7 +16,7 @@ import numpy as np
 from scipy.linalg import expm
 from scipy.signal import lfilter
 
-from roadprofile.checks import checked_profile, positive, whole_samples
+from roadprofile.checks import checked_profile, finite, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = [
@@ -388,14 +388,8 @@ def segment_means(profile: Profile, values: np.ndarray, k: int, segment_length):
     """
     import pandas as pd
 
-    try:
-        length = float(segment_length)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"segment_length: expected a length in metres, got {segment_length!r}",
-            parameter="segment_length",
-        ) from exc
-    if not np.isfinite(length) or length < profile.dx:
+    length = finite(segment_length, "segment_length", "length in metres")
+    if length < profile.dx:
         raise ProfileError(
             f"segment_length: expected a finite length of at least dx = {profile.dx:g} m, "
             f"got {segment_length!r}",

@@ -9,6 +9,7 @@ from typing import Any
 
 import numpy as np
 
+from roadprofile.checks import finite
 from roadprofile.io.crg.binary import grid_column
 from roadprofile.io.crg.header import DataChannels
 from roadprofile.profile import ProfileError
@@ -30,19 +31,7 @@ _SMALLEST = float(np.finfo(np.float64).tiny)  # an increment below this is absur
 
 
 def lateral_offset(v: Any) -> float:
-    try:
-        value = float(v)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"v: expected a lateral offset in metres, got {v!r}",
-            parameter="v",
-        ) from exc
-    if not np.isfinite(value):
-        raise ProfileError(
-            f"v: expected a finite lateral offset in metres, got {v!r}",
-            parameter="v",
-        )
-    return value
+    return finite(v, "v", "lateral offset in metres")
 
 
 def u_grid(path: Path, road: dict[str, float], channels: DataChannels, nrec: int, distance):
