@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile.io.fastparse import parse_rows
-from roadprofile.io.formats import Format, RawProfile
+from roadprofile.io.formats import Format, RawProfile, one_grid
 from roadprofile.io.messages import LISTED, clip, listing
 from roadprofile.io.source import MORE, Source
 from roadprofile.io.text import (
@@ -39,6 +39,7 @@ from roadprofile.io.text import (
     gap_text,
     header_field,
     number,
+    one_line,
     parse_gaps,
 )
 from roadprofile.io.units import resolve_unit, split_units
@@ -452,14 +453,7 @@ def write(profiles: Sequence[Profile]) -> Iterator[str]:
     ``repr``, so they read back exactly; the start goes on an ``XSTART`` keyword line,
     which readers that do not know it skip.
     """
-    first = profiles[0]
-    for other in profiles[1:]:
-        if (other.n, other.dx, other.start) != (first.n, first.dx, first.start):
-            raise ProfileError(
-                f"profile: the channels of an ERD file share one grid; {first!r} and {other!r} "
-                f"differ in n, dx or start",
-                parameter="profile",
-            )
+    first = one_grid(profiles, "the channels of an ERD file share one grid")
     nchan = len(profiles)
     # a wheel track (rp.synthesize_tracks) is named for its side, as field files name them
     sides = [str(p.meta["track"]).upper() if "track" in p.meta else p.name for p in profiles]
@@ -467,12 +461,12 @@ def write(profiles: Sequence[Profile]) -> Iterator[str]:
     a, b, c, d = _TEXT_LAYOUT
     yield f"{MAGIC}\n"
     yield f"{nchan:7d},{first.n:7d},{a:7d},{b:7d},{c:7d},{first.dx!r:>13},{d:7d},\n"
-    yield f"{'TITLE':<8}{_one_line(first.name) or 'roadprofile'}\n"
+    yield f"{'TITLE':<8}{one_line(first.name) or 'roadprofile'}\n"
     yield f"{'SHORTNAM':<8}{''.join(f'{n:<8}' for n in names).rstrip()}\n"
     yield f"{'UNITSNAM':<8}{''.join(f'{u:<8}' for u in ['m'] * nchan).rstrip()}\n"
     yield f"{'XUNITS':<8}m\n"
     yield f"{'XSTART':<8}{first.start!r}\n"
-    yield "".join(f"{HISTORY:<8}{_one_line(step)}\n" for step in first.history)
+    yield "".join(f"{HISTORY:<8}{one_line(step)}\n" for step in first.history)
     if nchan == 1 and first.meta.get("gaps"):  # gaps are per channel: one channel only
         yield f"{GAPS:<8}{gap_text(first.meta['gaps'])}\n"
     yield "END\n"
@@ -485,10 +479,6 @@ def write(profiles: Sequence[Profile]) -> Iterator[str]:
 def _short_name(name: str, index: int) -> str:
     name = "_".join(str(name).split())[:_KEY_WIDTH]
     return name or f"Elev{index}"
-
-
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
 
 
 FORMAT = Format(

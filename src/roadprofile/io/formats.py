@@ -11,9 +11,9 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile.profile import Profile
+from roadprofile.profile import Profile, ProfileError
 
-__all__ = ["Format", "RawProfile"]
+__all__ = ["Format", "RawProfile", "one_grid"]
 
 
 @dataclass(frozen=True)
@@ -82,3 +82,17 @@ class RawProfile:
     history: list[str] = field(default_factory=list)
     # True if `elevation` is a new array no one else holds: the profile keeps it, uncopied
     owned: bool = False
+
+
+def one_grid(profiles: Sequence[Profile], shared: str) -> Profile:
+    """The first of `profiles`, once all share its grid (n, dx, start), for a writer whose
+    file holds them on one grid; else `ProfileError` "profile: `shared`; a and b differ".
+    """
+    first = profiles[0]
+    for other in profiles[1:]:
+        if (other.n, other.dx, other.start) != (first.n, first.dx, first.start):
+            raise ProfileError(
+                f"profile: {shared}; {first!r} and {other!r} differ in n, dx or start",
+                parameter="profile",
+            )
+    return first

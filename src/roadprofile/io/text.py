@@ -21,6 +21,7 @@ __all__ = [
     "header_field",
     "add_header_field",
     "gap_text",
+    "one_line",
     "parse_gaps",
 ]
 
@@ -93,6 +94,11 @@ def add_header_field(header: dict[str, str], key: str, value: str) -> None:
 def gap_text(spans: Sequence[tuple[float, float]]) -> str:
     """The filled spans as the writers record them: ``"24.75 25.25, 99.75 100.25"`` [m]."""
     return ", ".join(f"{float(a)!r} {float(b)!r}" for a, b in spans)
+
+
+def one_line(text: object) -> str:
+    """`text` on one line, its runs of white space (newlines too) one space, for a header line."""
+    return " ".join(str(text).split())
 
 
 def parse_gaps(text: str) -> tuple[tuple[float, float], ...] | None:

@@ -14,6 +14,7 @@ import numpy as np
 from roadprofile.checks import positive
 from roadprofile.io.crg.grid import V_TOLERANCE, lateral_offset
 from roadprofile.io.crg.header import CONTINUED, DATA_FORMATS, RECORD
+from roadprofile.io.formats import one_grid
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["WRITTEN_FORMATS", "DEFAULT_WIDTH", "write"]
@@ -161,14 +162,7 @@ def _binary_file(header: list[str], columns: list[np.ndarray]) -> Iterator[bytes
 
 def _layout(profiles: Sequence[Profile], width: Any, v: Any):
     """(positions, one elevation array per long section), sorted right to left."""
-    first = profiles[0]
-    for other in profiles[1:]:
-        if (other.n, other.dx, other.start) != (first.n, first.dx, first.start):
-            raise ProfileError(
-                f"profile: the long sections of a CRG file share one u grid; {first!r} and "
-                f"{other!r} differ in n, dx or start",
-                parameter="profile",
-            )
+    first = one_grid(profiles, "the long sections of a CRG file share one u grid")
     if len(profiles) == 1:
         half = _width(width) / 2
         return np.array([-half, 0.0, half]), [first.elevation] * 3

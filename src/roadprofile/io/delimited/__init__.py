@@ -45,6 +45,7 @@ from roadprofile.io.text import (
     header_field,
     is_text,
     number,
+    one_line,
     parse_gaps,
 )
 from roadprofile.io.units import resolve_unit, split_units
@@ -421,10 +422,10 @@ def write(profiles: Sequence[Profile], *, separator: str = ",") -> Iterator[str]
     (profile,) = profiles
     yield (
         f"# roadprofile-lab profile: n={profile.n}, dx_m={profile.dx!r}, "
-        f"start_m={profile.start!r}, name={_one_line(profile.name)}\n"
+        f"start_m={profile.start!r}, name={one_line(profile.name)}\n"
     )
     for step in profile.history:
-        yield f"# history: {_one_line(step)}\n"
+        yield f"# history: {one_line(step)}\n"
     if profile.meta.get("gaps"):
         yield f"# gaps: {gap_text(profile.meta['gaps'])}\n"
     yield f"distance_m{separator}elevation_m\n"
@@ -433,10 +434,6 @@ def write(profiles: Sequence[Profile], *, separator: str = ",") -> Iterator[str]
     for i in range(0, len(z), _CHUNK):
         rows = zip(x[i : i + _CHUNK], z[i : i + _CHUNK], strict=True)
         yield "".join([f"{a!r}{separator}{b!r}\n" for a, b in rows])
-
-
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
 
 
 FORMAT = Format(
