@@ -12,7 +12,23 @@ from typing import Any
 
 from roadprofile.profile import Profile, ProfileError
 
-__all__ = ["band", "checked_profile", "finite", "positive", "whole_samples"]
+__all__ = [
+    "band",
+    "checked_profile",
+    "finite",
+    "number",
+    "positive",
+    "profile_list",
+    "whole_samples",
+]
+
+
+def number(value: Any) -> float:
+    """`value` as a float, NaN if it is not a number: for a check to refuse with its message."""
+    try:
+        return float(value)
+    except (TypeError, ValueError):
+        return math.nan
 
 
 def positive(value: Any, name: str, quantity: str = "number") -> float:
@@ -27,28 +43,22 @@ def positive(value: Any, name: str, quantity: str = "number") -> float:
     quantity : str
         What it is, with its unit (``"spacing in metres"``, ``"speed in km/h"``).
     """
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = math.nan
-    if not math.isfinite(number) or number <= 0:
+    result = number(value)
+    if not math.isfinite(result) or result <= 0:
         raise ProfileError(
             f"{name}: expected a positive {quantity}, got {value!r}", parameter=name
         )
-    return number
+    return result
 
 
 def finite(value: Any, name: str, quantity: str = "number") -> float:
     """`value` as a finite float, else `ProfileError` "name: expected a finite quantity"."""
-    try:
-        number = float(value)
-    except (TypeError, ValueError):
-        number = math.nan
-    if not math.isfinite(number):
+    result = number(value)
+    if not math.isfinite(result):
         raise ProfileError(
             f"{name}: expected a finite {quantity}, got {value!r}", parameter=name
         )
-    return number
+    return result
 
 
 def band(value: Any, name: str = "band") -> tuple[float, float]:
@@ -86,3 +96,22 @@ def checked_profile(value: Any) -> Profile:
             parameter="profile",
         )
     return value
+
+
+def profile_list(value: Any, name: str) -> list[Profile]:
+    """`value` as a list of `Profile`, else `ProfileError` "name: expected a sequence of
+    Profiles" (or "name: item i is a ..., expected a Profile")."""
+    try:
+        items = list(value)
+    except TypeError as exc:
+        raise ProfileError(
+            f"{name}: expected a sequence of Profiles, got {type(value).__name__}",
+            parameter=name,
+        ) from exc
+    for i, item in enumerate(items):
+        if not isinstance(item, Profile):
+            raise ProfileError(
+                f"{name}: item {i} is a {type(item).__name__}, expected a Profile",
+                parameter=name,
+            )
+    return items

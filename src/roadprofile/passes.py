@@ -14,7 +14,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from roadprofile.checks import positive
+from roadprofile.checks import positive, profile_list
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["align", "average"]
@@ -50,18 +50,7 @@ def pass_label(index: int, profile: Profile) -> str:
 
 
 def check_passes(passes: Sequence[Profile]) -> list[Profile]:
-    try:
-        passes = list(passes)
-    except TypeError as exc:
-        raise ProfileError(
-            f"passes: expected a sequence of Profiles, got {type(passes).__name__}",
-            parameter="passes",
-        ) from exc
-    for i, p in enumerate(passes):
-        if not isinstance(p, Profile):
-            raise ProfileError(
-                f"passes: item {i} is a {type(p).__name__}, expected a Profile", parameter="passes"
-            )
+    passes = profile_list(passes, "passes")
     if len(passes) < 2:
         raise ProfileError(
             f"passes: expected at least 2 passes, got {len(passes)}", parameter="passes"

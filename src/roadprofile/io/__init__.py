@@ -17,7 +17,7 @@ from typing import Any, BinaryIO
 
 from roadprofile.io.assemble import MAX_GAP
 from roadprofile.io.opening import is_stream, open_source, pass_files
-from roadprofile.io.reading import fill_options, named_error, read_all_channels, read_profile
+from roadprofile.io.reading import fill_options, naming, read_all_channels, read_profile
 from roadprofile.io.registry import FORMATS
 from roadprofile.io.writing import write_profiles
 from roadprofile.profile import Profile, ProfileError
@@ -170,13 +170,8 @@ def read(
     with source:
         checks = fill_options(gaps, max_gap, missing, implausible)
         options = {"units": units, "channel": channel, "v": v}
-        try:
+        with naming(str(label)):
             return read_profile(source, label, name, format, options, dx, checks, is_stream(path))
-        except ProfileError as exc:
-            named = named_error(str(exc), str(label), exc)
-            if named is None:
-                raise
-            raise named from exc
 
 
 def read_channels(
@@ -234,13 +229,8 @@ def read_channels(
     with source:
         checks = fill_options(gaps, max_gap, missing, implausible)
         stream = is_stream(path)
-        try:
+        with naming(str(label)):
             return read_all_channels(source, label, stem, format, units, dx, checks, stream)
-        except ProfileError as exc:
-            named = named_error(str(exc), str(label), exc)
-            if named is None:
-                raise
-            raise named from exc
 
 
 def write(

@@ -5,16 +5,19 @@ messages of errors kept short and naming the file.
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
 
+from roadprofile.checks import number
 from roadprofile.io.assemble import GAPS, IMPLAUSIBLE, check_missing, to_profile
 from roadprofile.io.registry import format_for_reading
 from roadprofile.io.units import assumed_units, merge_notes
 from roadprofile.profile import Profile, ProfileError
 
-__all__ = ["fill_options", "read_profile", "read_all_channels", "named_error"]
+__all__ = ["fill_options", "read_profile", "read_all_channels", "named_error", "naming"]
 
 _OPTIONS = ("units", "channel", "v")
 # the parameters of `read`: an error about one of them starts with its name
@@ -56,10 +59,7 @@ def fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dic
             f"implausible: expected one of {IMPLAUSIBLE}, got {implausible!r}",
             parameter="implausible",
         )
-    try:
-        limit = float(max_gap)
-    except (TypeError, ValueError):
-        limit = float("nan")
+    limit = number(max_gap)
     if isinstance(max_gap, bool) or not limit > 0:  # also NaN
         raise ProfileError(
             f"max_gap: expected the longest gap to fill, a positive length in metres (inf for "
@@ -128,6 +128,18 @@ def named_error(
     if message.split(":", 1)[0] in _PARAMETERS:
         return ProfileError(f"{message} (reading {where})", **keep)
     return ProfileError(f"{where}: {message}", **keep)
+
+
+@contextmanager
+def naming(where: str) -> Iterator[None]:
+    """A `ProfileError` raised within made short and naming the file `where` (`named_error`)."""
+    try:
+        yield
+    except ProfileError as exc:
+        named = named_error(str(exc), where, exc)
+        if named is None:
+            raise
+        raise named from exc
 
 
 def read_profile(source, path, name, format, options, dx, checks, stream) -> Profile:

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
-from roadprofile.checks import positive
+from roadprofile.checks import positive, profile_list
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.repeatability import repeatability
 from roadprofile.smoothness.iri import iri
@@ -161,19 +161,7 @@ def _records(table: pd.DataFrame) -> list[dict[str, Any]]:
 
 
 def _check_runs(runs: Any, min_runs: int) -> list[Profile]:
-    try:
-        runs = list(runs)
-    except TypeError as exc:
-        raise ProfileError(
-            f"runs: expected a sequence of Profiles, got {type(runs).__name__}",
-            parameter="runs",
-        ) from exc
-    for i, run in enumerate(runs):
-        if not isinstance(run, Profile):
-            raise ProfileError(
-                f"runs: item {i} is a {type(run).__name__}, expected a Profile",
-                parameter="runs",
-            )
+    runs = profile_list(runs, "runs")
     if len(runs) < min_runs:
         raise ProfileError(
             f"runs: expected at least min_runs={min_runs} repeat runs, got {len(runs)}",

@@ -12,7 +12,7 @@ import numpy as np
 import pandas as pd
 
 from roadprofile import unitsystem
-from roadprofile.checks import checked_profile, whole_samples
+from roadprofile.checks import checked_profile, number, whole_samples
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness.stretches import stretch_table
 
@@ -258,10 +258,7 @@ def straightedge(
             f"method: expected one of {', '.join(METHODS)}, got {method!r}",
             parameter="method",
         )
-    try:
-        tol = float(tolerance)
-    except (TypeError, ValueError):
-        tol = math.nan
+    tol = number(tolerance)
     if not math.isfinite(tol) or tol < 0:
         raise ProfileError(
             f"tolerance: expected a gap >= 0 in metres, got {tolerance!r}",
