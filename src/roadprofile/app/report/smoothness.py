@@ -77,28 +77,20 @@ def smoothness_section(analysis) -> dict:
     for i, row in enumerate(pi.bumps.itertuples(index=False)):
         height = row.height_m
         cells = [
-            number_cell("start", row.start_m, fixed(row.start_m, 2)),
-            number_cell("end", row.end_m, fixed(row.end_m, 2)),
-            number_cell("length", row.length_m, fixed(row.length_m, 2)),
             number_cell("height", height, fixed(height, 1, 1e3)),
             number_cell("height_in", inches(height), fixed(inches(height), 2)),
             number_cell("at", row.at_m, fixed(row.at_m, 2)),
-            number_cell("filled_m", row.filled_m, fixed(row.filled_m, 2)),
         ]
-        bumps.append(Row(f"bump {i + 1}", cells))
+        bumps.append(_stretch_row(f"bump {i + 1}", row, cells))
     stretches = []
     for i, row in enumerate(track.localized.itertuples(index=False)):
         peak = row.peak_iri_m_per_km
         cells = [
-            number_cell("start", row.start_m, fixed(row.start_m, 2)),
-            number_cell("end", row.end_m, fixed(row.end_m, 2)),
-            number_cell("length", row.length_m, fixed(row.length_m, 2)),
             number_cell("peak_iri", peak, fixed(peak, 2)),
             number_cell("peak_iri_in_per_mi", in_per_mi(peak), fixed(in_per_mi(peak), 0)),
             number_cell("peak_at", row.peak_at_m, fixed(row.peak_at_m, 2)),
-            number_cell("filled_m", row.filled_m, fixed(row.filled_m, 2)),
         ]
-        stretches.append(Row(f"stretch {i + 1}", cells))
+        stretches.append(_stretch_row(f"stretch {i + 1}", row, cells))
     from_to = ["from [m]", "to [m]"]
     iri_headers = ["IRI [m/km]", "IRI [in/mi]", "FHWA condition"]
     section.update(
@@ -118,40 +110,40 @@ def smoothness_section(analysis) -> dict:
         band=f"{settings['blanking_band_m'] * 1e3:g}",
         band_in=f"{inches(settings['blanking_band_m']):.2g}",
         bump_count=len(bumps),
-        bumps=data_table(
-            [
-                "start [m]",
-                "end [m]",
-                "length [m]",
-                "height [mm]",
-                "height [in]",
-                "at [m]",
-                "filled [m]",
-            ],
-            bumps,
-            css="data narrow",
-        ),
+        bumps=_stretch_table(["height [mm]", "height [in]", "at [m]"], bumps),
         threshold=str(settings["threshold"]),
         threshold_m_per_km=f"{limit:.2f}",
         base_length=f"{base:g}",
         base_length_ft=f"{feet(base):.0f}",
         stretch_count=len(stretches),
-        stretches=data_table(
-            [
-                "start [m]",
-                "end [m]",
-                "length [m]",
-                "peak IRI [m/km]",
-                "peak IRI [in/mi]",
-                "peak at [m]",
-                "filled [m]",
-            ],
-            stretches,
-            css="data narrow",
+        stretches=_stretch_table(
+            ["peak IRI [m/km]", "peak IRI [in/mi]", "peak at [m]"], stretches
         ),
         figure=figures.continuous_figure(analysis, details.continuous_iri, limit, track.localized),
     )
     return section
+
+
+def _stretch_row(label: str, row: Any, cells: list) -> Row:
+    """A row of a stretch of road (a bump, a localized roughness stretch): its start, end and
+    length [m], `cells`, then the metres of it that were filled."""
+    return Row(
+        label,
+        [
+            number_cell("start", row.start_m, fixed(row.start_m, 2)),
+            number_cell("end", row.end_m, fixed(row.end_m, 2)),
+            number_cell("length", row.length_m, fixed(row.length_m, 2)),
+            *cells,
+            number_cell("filled_m", row.filled_m, fixed(row.filled_m, 2)),
+        ],
+    )
+
+
+def _stretch_table(columns: list[str], rows: list[Row]) -> dict:
+    """The table of `_stretch_row` rows, `columns` the headers of their own cells."""
+    return data_table(
+        ["start [m]", "end [m]", "length [m]", *columns, "filled [m]"], rows, css="data narrow"
+    )
 
 
 def paths_section(analysis) -> dict:
