@@ -8,7 +8,11 @@ an application can name its own option for it.
 from __future__ import annotations
 
 import math
+from collections.abc import Collection, Iterator
+from contextlib import contextmanager
 from typing import Any
+
+import numpy as np
 
 from roadprofile.profile import Profile, ProfileError
 
@@ -16,9 +20,14 @@ __all__ = [
     "band",
     "checked_profile",
     "finite",
+    "float_array",
+    "instance",
     "number",
+    "one_of",
     "positive",
     "profile_list",
+    "refused",
+    "spectrum_points",
     "whole_samples",
 ]
 
@@ -29,6 +38,15 @@ def number(value: Any) -> float:
         return float(value)
     except (TypeError, ValueError):
         return math.nan
+
+
+def one_of(value: Any, choices: Collection[Any], name: str) -> None:
+    """`ProfileError` "name: expected one of (choices), got value" unless `value` is in
+    `choices` (a tuple, or the names of a mapping)."""
+    if value not in choices:
+        raise ProfileError(
+            f"{name}: expected one of {tuple(choices)}, got {value!r}", parameter=name
+        )
 
 
 def positive(value: Any, name: str, quantity: str = "number") -> float:
@@ -61,6 +79,17 @@ def finite(value: Any, name: str, quantity: str = "number") -> float:
     return result
 
 
+def float_array(value: Any, name: str, quantity: str) -> np.ndarray:
+    """`value` as a float64 array, else `ProfileError` "name: expected quantity, got value"
+    (the value's text cut at 60 characters); the caller checks the values."""
+    try:
+        return np.asarray(value, dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise ProfileError(
+            f"{name}: expected {quantity}, got {value!r:.60}", parameter=name
+        ) from exc
+
+
 def band(value: Any, name: str = "band") -> tuple[float, float]:
     """A spatial frequency band ``(lower, upper)`` with 0 < lower < upper [cycles/m]."""
     try:
@@ -85,6 +114,15 @@ def whole_samples(length: float, dx: float) -> int:
     checks `length` and bounds the result.
     """
     return int(math.floor(length / dx + 0.5 + 1e-9))
+
+
+def instance(value: Any, kind: type, name: str, expected: str) -> Any:
+    """`value` if it is a `kind`, else `ProfileError` "name: expected `expected`, got its type"."""
+    if not isinstance(value, kind):
+        raise ProfileError(
+            f"{name}: expected {expected}, got {type(value).__name__}", parameter=name
+        )
+    return value
 
 
 def checked_profile(value: Any) -> Profile:
@@ -115,3 +153,28 @@ def profile_list(value: Any, name: str) -> list[Profile]:
                 parameter=name,
             )
     return items
+
+
+@contextmanager
+def refused(value: Any, name: str, expected: str) -> Iterator[None]:
+    """Within, a library's `TypeError` or `ValueError` on `value` (passed on to it) becomes
+    `ProfileError` "name: expected ..., got value (the library's reason)"."""
+    try:
+        yield
+    except (ValueError, TypeError) as exc:
+        raise ProfileError(
+            f"{name}: expected {expected}, got {value!r} ({exc})", parameter=name
+        ) from exc
+
+
+def spectrum_points(spectrum: Any, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """(n, Gd) of the points of a `Spectrum` with n > 0 and Gd > 0, the ones log-log
+    interpolation can use; `ProfileError` if there are fewer than 2."""
+    keep = (spectrum.n > 0) & (spectrum.gd > 0)
+    n, gd = spectrum.n[keep], spectrum.gd[keep]
+    if n.size < 2:
+        raise ProfileError(
+            f"{name}: expected a Spectrum with at least 2 points n > 0 with Gd > 0",
+            parameter=name,
+        )
+    return n, gd

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile.checks import positive
+from roadprofile.checks import one_of, positive, refused
 from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
@@ -263,14 +263,9 @@ def _nperseg(profile: Profile, segment_length: float | None) -> int:
 def _window(window: Any, nperseg: int) -> np.ndarray:
     from scipy import signal
 
-    try:
+    expected = "a scipy.signal.get_window name such as 'hann' or 'boxcar'"
+    with refused(window, "window", expected):
         return signal.get_window(window, nperseg)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"window: expected a scipy.signal.get_window name such as 'hann' or 'boxcar', "
-            f"got {window!r} ({exc})",
-            parameter="window",
-        ) from exc
 
 
 def _welch(z, dx, nperseg, window, overlap, detrend):
@@ -361,16 +356,8 @@ def psd(
     P. D. Welch, IEEE Trans. Audio Electroacoust. 15(2), 70-73 (1967).
     """
     profile = _check_profile(profile)
-    if method not in METHODS:
-        raise ProfileError(
-            f"method: expected one of {tuple(METHODS)}, got {method!r}",
-            parameter="method",
-        )
-    if detrend not in DETRENDS:
-        raise ProfileError(
-            f"detrend: expected one of {DETRENDS}, got {detrend!r}",
-            parameter="detrend",
-        )
+    one_of(method, METHODS, "method")
+    one_of(detrend, DETRENDS, "detrend")
     if method == "periodogram":
         if segment_length is not None:
             raise ProfileError(

@@ -11,7 +11,7 @@ from typing import Any
 
 import numpy as np
 
-from roadprofile.checks import number
+from roadprofile.checks import number, one_of
 from roadprofile.io.assemble import GAPS, IMPLAUSIBLE, check_missing, to_profile
 from roadprofile.io.registry import format_for_reading
 from roadprofile.io.units import assumed_units, merge_notes
@@ -52,13 +52,8 @@ def read_all_channels(source, label, stem, format, units, dx, checks, stream):
 
 def fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dict[str, Any]:
     """The checked `gaps`, `max_gap`, `missing` and `implausible` options of `read`."""
-    if gaps not in GAPS:
-        raise ProfileError(f"gaps: expected one of {GAPS}, got {gaps!r}", parameter="gaps")
-    if implausible not in IMPLAUSIBLE:
-        raise ProfileError(
-            f"implausible: expected one of {IMPLAUSIBLE}, got {implausible!r}",
-            parameter="implausible",
-        )
+    one_of(gaps, GAPS, "gaps")
+    one_of(implausible, IMPLAUSIBLE, "implausible")
     limit = number(max_gap)
     if isinstance(max_gap, bool) or not limit > 0:  # also NaN
         raise ProfileError(

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 
 from roadprofile import checks, iso8608
-from roadprofile.checks import finite, positive
+from roadprofile.checks import finite, one_of, positive
 from roadprofile.profile import ProfileError
 from roadprofile.spectrum import Spectrum
 
@@ -52,13 +52,7 @@ def _target(road_class, gd_n0, spectrum, w, band):
             f"spectrum: expected a roadprofile.Spectrum, got {type(spectrum).__name__}",
             parameter="spectrum",
         )
-    keep = (spectrum.n > 0) & (spectrum.gd > 0)
-    n, gd = spectrum.n[keep], spectrum.gd[keep]
-    if n.size < 2:
-        raise ProfileError(
-            "spectrum: expected at least 2 frequencies > 0 with a PSD > 0",
-            parameter="spectrum",
-        )
+    n, gd = checks.spectrum_points(spectrum, "spectrum")
     if lo < n[0] or hi > n[-1]:
         warnings.warn(
             f"synthesize: the spectrum covers {n[0]:.4g}-{n[-1]:.4g} cycles/m only; the band "
@@ -168,11 +162,7 @@ DISTRIBUTIONS = ("gaussian", "laplace")
 
 def check_distribution(distribution: Any, kurtosis: Any) -> bool:
     """True for a Laplace road (`kurtosis` checked > 0), False for a Gaussian one."""
-    if distribution not in DISTRIBUTIONS:
-        raise ProfileError(
-            f"distribution: expected one of {DISTRIBUTIONS}, got {distribution!r}",
-            parameter="distribution",
-        )
+    one_of(distribution, DISTRIBUTIONS, "distribution")
     if distribution == "gaussian":
         if kurtosis is not None:
             raise ProfileError(
