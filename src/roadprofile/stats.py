@@ -12,6 +12,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
+from roadprofile.checks import refused
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["NORMALITY_TESTS", "ProfileStats", "describe", "histogram", "sturges_groups"]
@@ -282,11 +283,8 @@ def histogram(profile: Profile, bins: int | str | np.ndarray = "sturges"):
     z = _check_profile(profile)
     if isinstance(bins, str) and bins == "sturges":
         bins = sturges_groups(z.size)
-    try:
+    expected = (
+        "'sturges', a number of groups, increasing edges in metres or a numpy.histogram rule"
+    )
+    with refused(bins, "bins", expected):
         return np.histogram(z, bins=bins)
-    except (ValueError, TypeError) as exc:
-        raise ProfileError(
-            f"bins: expected 'sturges', a number of groups, increasing edges in metres or a "
-            f"numpy.histogram rule, got {bins!r} ({exc})",
-            parameter="bins",
-        ) from exc

@@ -15,6 +15,7 @@ import numpy as np
 import pandas as pd
 from scipy import fft, signal
 
+from roadprofile import checks
 from roadprofile.profile import ProfileError
 
 
@@ -494,13 +495,7 @@ def _signal(acceleration):
             parameter="acceleration",
         )
     values = acceleration.to_numpy() if isinstance(acceleration, pd.Series) else acceleration
-    try:
-        x = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
-        raise ProfileError(
-            f"acceleration: expected numbers in m/s^2, got {type(acceleration).__name__}",
-            parameter="acceleration",
-        ) from None
+    x = checks.float_array(values, "acceleration", "numbers in m/s^2")
     if x.ndim != 1:
         raise ProfileError(
             f"acceleration: expected a 1-D array, got shape {x.shape}",
@@ -522,13 +517,7 @@ def _signal(acceleration):
 
 
 def _frequencies(freq_hz):
-    try:
-        freq = np.asarray(freq_hz, dtype=float)
-    except (TypeError, ValueError):
-        raise ProfileError(
-            f"freq_hz: expected numbers in Hz, got {freq_hz!r}",
-            parameter="freq_hz",
-        ) from None
+    freq = checks.float_array(freq_hz, "freq_hz", "numbers in Hz")
     if not np.all(np.isfinite(freq) & (freq >= 0)):
         raise ProfileError("freq_hz: expected finite frequencies >= 0 Hz", parameter="freq_hz")
     return freq

@@ -126,13 +126,7 @@ def road_psd(road: Any, band: tuple[float, float] = iso8608.BAND, *, w: float | 
 
 def _spectrum_psd(spectrum: Spectrum, lo: float, hi: float):
     # as synthesize does: log-log interpolation needs n > 0 and Gd > 0
-    keep = (spectrum.n > 0) & (spectrum.gd > 0)
-    n, gd = spectrum.n[keep], spectrum.gd[keep]
-    if n.size < 2:
-        raise ProfileError(
-            "road: expected a Spectrum with at least 2 points n > 0 with Gd > 0",
-            parameter="road",
-        )
+    n, gd = checks.spectrum_points(spectrum, "road")
     support = (max(lo, float(n[0])), min(hi, float(n[-1])))
     if support[0] >= support[1]:
         raise ProfileError(

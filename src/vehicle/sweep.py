@@ -16,6 +16,7 @@ from typing import Any
 import numpy as np
 import pandas as pd
 
+from roadprofile import checks
 from roadprofile.profile import Profile, ProfileError
 from vehicle.halfcar import HalfCar
 from vehicle.iso2631 import COMFORT_BOUNDARIES, COMFORT_SCALE, iso2631
@@ -357,19 +358,11 @@ def sweep(
     C.2.3; the dynamic load coefficient: D. Cebon, *Handbook of Vehicle-Road
     Interaction*, Swets & Zeitlinger (1999), chapter 9 (DLC = RMS dynamic / static load).
     """
-    if not isinstance(car, HalfCar):
-        raise ProfileError(
-            f"car: expected a vehicle.HalfCar, got {type(car).__name__}",
-            parameter="car",
-        )
+    checks.instance(car, HalfCar, "car", "a vehicle.HalfCar")
     speeds = _speeds(speeds_kmh)
     if thresholds is None:
         thresholds = Thresholds()
-    elif not isinstance(thresholds, Thresholds):
-        raise ProfileError(
-            f"thresholds: expected a vehicle.sweep.Thresholds, got {type(thresholds).__name__}",
-            parameter="thresholds",
-        )
+    checks.instance(thresholds, Thresholds, "thresholds", "a vehicle.sweep.Thresholds")
     tracks = _tracks(profile)
     if tracks is None:
         return _sweep_track(car, profile, speeds, thresholds, dt)

@@ -79,29 +79,12 @@ def iri_response(n: Any, *, dx: float | None = None) -> np.ndarray:
     return car * np.expm1(2j * np.pi * n * k * dx) / (k * dx)
 
 
-def _positive_array(value: Any, name: str, quantity: str) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"{name}: expected {quantity}, got {value!r:.60}", parameter=name
-        ) from exc
-    if not (np.isfinite(array).all() and (array > 0).all()):
-        raise ProfileError(
-            f"{name}: expected positive finite {quantity}, got {value!r:.60}", parameter=name
-        )
-    return array
-
-
-def _finite_array(value: Any, name: str) -> np.ndarray:
-    try:
-        array = np.asarray(value, dtype=np.float64)
-    except (TypeError, ValueError) as exc:
-        raise ProfileError(
-            f"{name}: expected a number, got {value!r:.60}", parameter=name
-        ) from exc
-    if not np.isfinite(array).all():
-        raise ProfileError(f"{name}: expected finite numbers, got {value!r:.60}", parameter=name)
+def _array(value: Any, name: str, quantity: str, *, positive: bool) -> np.ndarray:
+    """`value` as a float array of finite (and, if `positive`, > 0) `quantity`."""
+    array = checks.float_array(value, name, quantity)
+    if not (np.isfinite(array).all() and (not positive or (array > 0).all())):
+        expected = f"positive finite {quantity}" if positive else f"finite {quantity}"
+        raise ProfileError(f"{name}: expected {expected}, got {value!r:.60}", parameter=name)
     return array
 
 
@@ -214,8 +197,8 @@ def expected_iri(
     .. [4] Sayers, M. W. (1995). On the calculation of International Roughness Index from
        longitudinal road profile. Transportation Research Record 1501.
     """
-    gd_n0 = _positive_array(gd_n0, "gd_n0", "PSD levels Gd(n0) in m^3")
-    w = _finite_array(w, "w")
+    gd_n0 = _array(gd_n0, "gd_n0", "PSD levels Gd(n0) in m^3", positive=True)
+    w = _array(w, "w", "numbers", positive=False)
     gd_n0, w = np.broadcast_arrays(gd_n0, w)
     band = _iri_band(band, dx)
     return _scalar_or_array(np.sqrt(gd_n0) * _iri_per_unit_level(w, band, dx))
@@ -252,8 +235,8 @@ def gd_from_iri(
     ----------
     As for `expected_iri`.
     """
-    iri = _positive_array(iri, "iri", "IRI values in m/km")
-    w = _finite_array(w, "w")
+    iri = _array(iri, "iri", "IRI values in m/km", positive=True)
+    w = _array(w, "w", "numbers", positive=False)
     iri, w = np.broadcast_arrays(iri, w)
     band = _iri_band(band, dx)
     return _scalar_or_array((iri / _iri_per_unit_level(w, band, dx)) ** 2)

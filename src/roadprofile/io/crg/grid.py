@@ -159,6 +159,19 @@ def _channel_values(path, grid, column, name, first_lines, skip_first):
     return values
 
 
+def _start_value(road, key, what, notes) -> float:
+    """``reference_line_start_<key>`` (default 0), the `what` of every cross section where
+    no channel gives it; an end value that differs is noted, and unused, as OpenCRG does."""
+    start = road.get(f"reference_line_start_{key}", 0.0)
+    end = road.get(f"reference_line_end_{key}", start)
+    if end != start:
+        notes.append(
+            f"reference_line_end_{key} {end:g} differs from reference_line_start_{key} "
+            f"{start:g} without a {what} channel: the start {what} used, as OpenCRG does"
+        )
+    return start
+
+
 def reference_elevation(path, road, grid, channels, dx, notes, first_lines):
     """Elevation [m] of the reference line at every cross section, from its slope."""
     z0 = road.get("reference_line_start_z", 0.0)
@@ -167,13 +180,7 @@ def reference_elevation(path, road, grid, channels, dx, notes, first_lines):
         slope = _channel_values(path, grid, channels.slope, "slope", first_lines, True)[1:]
         source = "the reference line slope channel"
     else:
-        start = road.get("reference_line_start_s", 0.0)
-        end = road.get("reference_line_end_s", start)
-        if end != start:
-            notes.append(
-                f"reference_line_end_s {end:g} differs from reference_line_start_s {start:g} "
-                f"without a slope channel: the start slope used, as OpenCRG does"
-            )
+        start = _start_value(road, "s", "slope", notes)
         if z0 == 0.0 and start == 0.0:
             return 0.0  # added to every height as an array of zeros would be
         slope = np.full(grid.shape[0] - 1, start)
@@ -203,13 +210,7 @@ def banking(path, road, grid, channels, notes, first_lines):
     if channels.banking is not None:
         notes.append("added banking times v (the reference line banking channel)")
         return _channel_values(path, grid, channels.banking, "banking", first_lines, False)
-    start = road.get("reference_line_start_b", 0.0)
-    end = road.get("reference_line_end_b", start)
-    if end != start:
-        notes.append(
-            f"reference_line_end_b {end:g} differs from reference_line_start_b {start:g} "
-            f"without a banking channel: the start banking used, as OpenCRG does"
-        )
+    start = _start_value(road, "b", "banking", notes)
     if start:
         notes.append(f"added banking {start:g} times v")
     return start  # every cross section's, as an array of it would be
