@@ -309,3 +309,14 @@ def test_recording_a_read_imports_nothing_more(csv_file):
         [sys.executable, "-c", code, str(csv_file)], capture_output=True, text=True, check=True
     )
     assert done.stdout.strip() == "[]"
+
+
+def test_align_and_average_record_their_steps_and_keep_the_reads():
+    passes = rp.datasets.walking_profiler()
+    aligned = rp.align(passes)
+    assert aligned[1].history[0].function == "roadprofile.read"  # the pass's own read
+    step = aligned[1].history[-1]
+    assert step.function == "roadprofile.align" and step.arguments["max_shift"] == "2.0"
+    average = rp.average(passes)
+    assert {s.function for s in average.history} == {"roadprofile.average"}
+    assert average.history[-1].startswith("average of 3 passes (aligned)")

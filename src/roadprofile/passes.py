@@ -15,6 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from roadprofile.checks import positive, profile_list
+from roadprofile.processing import records
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["align", "average"]
@@ -187,7 +188,7 @@ def _coarse_lag(
             f"of max_shift=±{max_shift:g} m (at {shifts[best]:+.4f} m, r={r[best]:.3f}, "
             f"against r={r[k]:.3f} within it); the true shift may be larger (raise max_shift)",
             RuntimeWarning,
-            stacklevel=5,
+            stacklevel=6,  # the caller of rp.align or rp.average (through `records`)
         )
     return int(lags[k])
 
@@ -313,6 +314,7 @@ def _align(passes: list[Profile], max_shift: float) -> list[Profile]:
     return aligned
 
 
+@records()
 def align(passes: Sequence[Profile], *, max_shift: float = 2.0) -> list[Profile]:
     """Align the passes of one section on the distance grid of the first.
 
@@ -414,6 +416,7 @@ def check_aligned(aligned, passes: list[Profile]) -> list[Profile] | None:
     return aligned
 
 
+@records()
 def average(
     passes: Sequence[Profile],
     *,
