@@ -233,6 +233,19 @@ class Analysis:
         return self.expected_iris.get(self.road_label)
 
     @property
+    def iri_segment_range(self) -> tuple[float, float] | None:
+        """The lowest and highest IRI per interval of `road` [m/km] (None: no intervals)."""
+        values = None if self.iri_segments is None else self.iri_segments.to_numpy()
+        return None if values is None else (float(values.min()), float(values.max()))
+
+    @property
+    def lowest_iri_correlation(self) -> float | None:
+        """The least IRI-filtered cross-correlation of a pair of passes (None: one pass)."""
+        table = self.repeatability
+        known = table is not None and "iri_correlation" in table
+        return float(table["iri_correlation"].min()) if known else None
+
+    @property
     def iri_condition(self) -> str | None:
         """The FHWA rating of `iri` (`roadprofile.app.conditions`)."""
         return None if self.iri is None else iri_condition(self.iri)

@@ -56,15 +56,14 @@ def summary_section(analysis) -> dict:
         )
     if analysis.iri is not None:
         text = f"{iri_text(analysis.iri)} overall: {analysis.iri_condition} (FHWA)"
-        if analysis.iri_segments is not None:
-            values = analysis.iri_segments.to_numpy()
+        if analysis.iri_segment_range is not None:
+            lowest, highest = analysis.iri_segment_range
             text += (
-                f"; per {analysis.iri_segment_length:g} m: {values.min():.2f}–"
-                f"{values.max():.2f} m/km"
+                f"; per {analysis.iri_segment_length:g} m: {lowest:.2f}–{highest:.2f} m/km"
             )
         items.append(("IRI (ASTM E1926)", text))
-    if analysis.repeatability is not None and "iri_correlation" in analysis.repeatability:
-        worst = float(analysis.repeatability["iri_correlation"].min())
+    if analysis.lowest_iri_correlation is not None:
+        worst = analysis.lowest_iri_correlation
         verdict = {True: "met", False: "not met", None: "not judged"}[analysis.repeatable]
         items.append(
             (
@@ -149,8 +148,8 @@ def passes_section(analysis) -> dict:
         rows.append(Row(pair, cells))
     headers = ["pair (i / j)", *(_REPEATABILITY_COLUMNS[c][0] for c in columns)]
     section["table"] = data_table(headers, rows)
-    if "iri_correlation" in table:
-        section["worst"] = f"{float(table['iri_correlation'].min()):.3f}"
+    if analysis.lowest_iri_correlation is not None:
+        section["worst"] = f"{analysis.lowest_iri_correlation:.3f}"
     return section
 
 
