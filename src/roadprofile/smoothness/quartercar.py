@@ -27,6 +27,7 @@ __all__ = [
     "IRI_REQUIREMENT",
     "IRI_SPEED_KMH",
     "OUTPUT",
+    "RUN_DEFAULTS",
     "exact_discretisation",
     "ode",
     "overlap",
@@ -285,6 +286,15 @@ def simulate(
     return out, k
 
 
+#: The keywords of `simulate` with their defaults, as `run` passes them on.
+RUN_DEFAULTS = MappingProxyType(
+    {
+        "speed_kmh": IRI_SPEED_KMH,
+        "car": GOLDEN_CAR,
+        "base_length": BASE_LENGTH_M,
+        "requirement": IRI_REQUIREMENT,
+    }
+)
 # the runs of the current `shared_runs` block: key -> (the elevations, the run)
 _SHARED: ContextVar[dict | None] = ContextVar("quartercar_shared_runs", default=None)
 
@@ -326,22 +336,16 @@ def _shared_key(profile, speed_kmh, car, base_length, requirement) -> tuple | No
         return None
 
 
-def run(
-    profile: Profile,
-    *,
-    speed_kmh: float = IRI_SPEED_KMH,
-    car: Mapping[str, float] = GOLDEN_CAR,
-    base_length: float = BASE_LENGTH_M,
-    requirement: str = IRI_REQUIREMENT,
-) -> tuple[np.ndarray, int]:
+def run(profile: Profile, **options) -> tuple[np.ndarray, int]:
     """The quarter car's output over a profile (see `simulate`), once per road in a block.
 
     The one entry the IRI, MRI/HRI, continuous IRI, localized roughness, the IRI filter and
     the Ride Number call (as ``quartercar.run``). Outside `shared_runs` it simulates every
     time; inside, a road already run with the same parameters gets the same output back
-    (read-only). Parameters and returns as `simulate`.
+    (read-only). The keywords (`speed_kmh`, `car`, `base_length`, `requirement`), their
+    defaults and the returns are `simulate`'s.
     """
-    options = dict(speed_kmh=speed_kmh, car=car, base_length=base_length, requirement=requirement)
+    options = {**RUN_DEFAULTS, **options}
     shared = _SHARED.get()
     key = None if shared is None else _shared_key(profile, **options)
     if key is None:
