@@ -11,18 +11,18 @@ from roadprofile.app.cli.wording import UsageError, error_text
 from roadprofile.profile import ProfileError
 
 
-def test_copied_constants_are_the_library_s():
+def test_the_option_constants_are_the_library_s_not_copies():
     from roadprofile import io
-    from roadprofile.io.assemble import GAPS
-    from roadprofile.io.crg import WRITTEN_FORMATS
+    from roadprofile.io.assemble import GAPS, MAX_GAP
+    from roadprofile.io.crg.writer import WRITTEN_FORMATS
     from roadprofile.smoothness.certification import AGGREGATES
     from roadprofile.smoothness.quartercar import IRI_SPEED_KMH
 
     assert set(options.FORMATS) == set(io.FORMATS) and options.FORMATS[0] == "csv"
-    assert options.GAPS == GAPS and options.MAX_GAP == io.MAX_GAP
-    assert options.CRG_DATA_FORMATS == tuple(WRITTEN_FORMATS)
-    assert options.AGGREGATES == tuple(AGGREGATES)
-    assert options.IRI_SPEED_KMH == IRI_SPEED_KMH
+    assert options.GAPS is GAPS and options.MAX_GAP is MAX_GAP
+    assert options.CRG_DATA_FORMATS is WRITTEN_FORMATS
+    assert options.AGGREGATES is AGGREGATES
+    assert options.IRI_SPEED_KMH is IRI_SPEED_KMH
 
 
 def _choices(command: str, option: str):

@@ -9,16 +9,17 @@ import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from types import MappingProxyType
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
 
 from roadprofile.checks import positive, profile_list
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.repeatability import repeatability
-from roadprofile.smoothness.iri import iri
 from roadprofile.smoothness.quartercar import INIT_LENGTH_M
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 __all__ = ["AGGREGATES", "Certification", "certify"]
 
@@ -286,6 +287,8 @@ def _pairwise(runs: list[Profile], max_shift: float, min_overlap: float) -> pd.D
 def _against_reference(
     runs: list[Profile], reference: Profile, max_shift: float, min_overlap: float
 ) -> pd.DataFrame:
+    import pandas as pd
+
     rows = []
     for i, run in enumerate(runs):
         _check_recorded_overlap(
@@ -311,6 +314,10 @@ def _against_reference(
 
 def _common_iri(runs: list[Profile], pairs: pd.DataFrame) -> tuple[pd.DataFrame, float]:
     """Each run's IRI over the stretch all runs cover, placed by its shift onto run 0."""
+    import pandas as pd
+
+    from roadprofile.smoothness.iri import iri  # here: the aggregates load without pandas
+
     first = pairs[pairs["run_i"] == 0].set_index("run_j")["shift_m"]
     shifts = [0.0] + [float(first[j]) for j in range(1, len(runs))]
     lo = max(run.start + s for run, s in zip(runs, shifts, strict=True))
@@ -477,6 +484,8 @@ def certify(
         values = iri_table["iri_m_per_km"].to_numpy()
         cv = float(np.std(values, ddof=1) / np.mean(values))
         criteria.append(_criterion("iri_cv", cv, iri_cv_threshold, "<="))
+    import pandas as pd
+
     table = pd.DataFrame(criteria, columns=list(_CRITERIA_COLUMNS))
     return Certification(
         passed=bool(table["passed"].all()),

@@ -13,8 +13,6 @@ from functools import lru_cache
 from types import MappingProxyType
 
 import numpy as np
-from scipy.linalg import expm
-from scipy.signal import lfilter
 
 from roadprofile.checks import checked_profile, finite, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
@@ -179,6 +177,8 @@ def exact_discretisation(
     augmented = np.zeros((5, 5))
     augmented[:4, :4] = a
     augmented[:4, 4] = b
+    from scipy.linalg import expm
+
     exact = expm(augmented * dt)
     st, pr = exact[:4, :4], exact[:4, 4]
     st.flags.writeable = pr.flags.writeable = False
@@ -281,6 +281,8 @@ def simulate(
     z = profile.elevation
     slope = (z[k:] - z[:-k]) / (k * profile.dx)  # = slope of the moving average
     out = np.zeros(slope.size)
+    from scipy.signal import lfilter
+
     for num, den in sections(profile.dx / speed, car):
         out += lfilter(num, den, slope - s0)
     return out, k

@@ -1,14 +1,21 @@
 """The command line's option names, choices and defaults.
 
 Choices come from the library's own constants (the detrending methods, the file formats,
-the coherence models, the event shapes, ...), never typed again here; a default the command
-line sets itself (a car's track width, the speeds of a sweep) is named once, here.
+the gap rules, the coherence models, the event shapes, the certification aggregates, ...),
+never typed again here; a default the command line sets itself (a car's track width, the
+speeds of a sweep) is named once, here. The modules they come from load neither pandas nor
+scipy, so ``roadprofile --help`` stays light (tests/app/test_startup.py).
 """
 
 from __future__ import annotations
 
 from roadprofile.coherence import MODELS as COHERENCE_MODELS
 from roadprofile.detrending import METHODS as DETREND_LIBRARY_METHODS
+from roadprofile.io import FORMATS as IO_FORMATS
+from roadprofile.io.assemble import GAPS, MAX_GAP
+from roadprofile.io.crg.writer import WRITTEN_FORMATS as CRG_DATA_FORMATS
+from roadprofile.smoothness import quartercar
+from roadprofile.smoothness.certification import AGGREGATES
 from roadprofile.synthesis.events import SHAPES as EVENT_SHAPES
 from roadprofile.synthesis.gaussian import METHODS as SYNTHESIS_METHODS
 from roadprofile.synthesis.harmonics import DISTRIBUTIONS
@@ -45,20 +52,10 @@ __all__ = [
 STDIO = "-"
 #: The format of standard input and output unless ``--format`` says otherwise.
 STDIN_FORMAT = "csv"
-# The constants of modules that import pandas or scipy (roadprofile.io, .roughness,
-# .certification) are copied here, not imported: ``roadprofile --help`` must not load them
-# (tests/test_startup.py). tests/test_cli_options.py checks each copy against its source.
 #: ``--format`` choices: the names of `roadprofile.io.FORMATS`, the one of stdin first.
-FORMATS = (STDIN_FORMAT, "erd", "crg")
-#: ``--gaps`` choices (`roadprofile.read`'s ``gaps``) and the default ``--max-gap`` [m].
-GAPS = ("error", "interpolate")
-MAX_GAP = 0.5
-#: ``synth --data-format``: `roadprofile.io.crg.WRITTEN_FORMATS`.
-CRG_DATA_FORMATS = ("LDFI", "KDBI")
-#: ``certify --aggregate``: `roadprofile.smoothness.certification.AGGREGATES`.
-AGGREGATES = ("mean", "min")
-#: The IRI's speed [km/h]: `roadprofile.smoothness.quartercar.IRI_SPEED_KMH`.
-IRI_SPEED_KMH = 80.0
+FORMATS = (STDIN_FORMAT, *(name for name in IO_FORMATS if name != STDIN_FORMAT))
+#: The IRI's speed [km/h] (ASTM E1926).
+IRI_SPEED_KMH = quartercar.IRI_SPEED_KMH
 #: ``--detrend`` choices: the library's methods, and none (the analysis leaves the trend).
 DETREND_METHODS = (*DETREND_LIBRARY_METHODS, "none")
 #: The detrending option each method uses: option dest -> (method, library keyword, default).

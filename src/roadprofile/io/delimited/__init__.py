@@ -12,10 +12,12 @@ import io
 import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import pandas as pd
+
+if TYPE_CHECKING:
+    import pandas as pd
 
 from roadprofile.io.delimited.columns import (
     DISTANCE_NAMES,
@@ -57,7 +59,13 @@ _HISTORY = "history:"  # a comment line "# history: <step>", as `write` writes t
 _GAPS = "gaps:"  # a comment line "# gaps: <start> <end>, ...", the filled spans [m]
 # exact decimal-to-float parsing, so what we write reads back bit for bit: the default
 # from pandas 3 on (which deprecates the option), to be asked for before
-_EXACT_FLOATS = {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
+
+
+def _exact_floats() -> dict:
+    """pandas >= 3 parses floats exactly by default; older ones must be asked to."""
+    import pandas as pd
+
+    return {} if int(pd.__version__.split(".")[0]) >= 3 else {"float_precision": "round_trip"}
 _DX_HINT = re.compile(r"\bdx_m\s*=\s*([-+0-9.eE]+)")
 _CHUNK = 20_000  # rows per written chunk
 
@@ -263,6 +271,8 @@ _BLANK_BYTES = re.compile(rb"\n[ \t\r]*(?:\n|\Z)")
 
 
 def _is_float(column: pd.Series) -> bool:
+    import pandas as pd
+
     return pd.api.types.is_float_dtype(column) or (
         pd.api.types.is_integer_dtype(column) and not pd.api.types.is_bool_dtype(column)
     )
@@ -313,6 +323,8 @@ def _comment_fields(comments: list[str]) -> tuple[list[str], dict[str, str], Any
 
 
 def _parse(path: Path, lines: list[str], data_at: np.ndarray, sep, decimal) -> pd.DataFrame:
+    import pandas as pd
+
     if data_at[-1] - data_at[0] + 1 == data_at.size:  # contiguous rows
         body = "\n".join(lines[data_at[0] : data_at[-1] + 1])
     else:
@@ -327,7 +339,7 @@ def _parse(path: Path, lines: list[str], data_at: np.ndarray, sep, decimal) -> p
             skipinitialspace=True,
             skip_blank_lines=False,
             engine="c",
-            **_EXACT_FLOATS,
+            **_exact_floats(),
         )
     except pd.errors.ParserError as exc:
         found = re.search(r"line (\d+)", str(exc))
@@ -343,6 +355,8 @@ def _parse(path: Path, lines: list[str], data_at: np.ndarray, sep, decimal) -> p
 
 
 def _numeric(path: Path, column: pd.Series, name: str, line_numbers: np.ndarray) -> np.ndarray:
+    import pandas as pd  # here: `roadprofile --help` loads the format registry, not pandas
+
     if isinstance(column, np.ndarray):  # a column of the fast path: numbers throughout
         return column
     if pd.api.types.is_numeric_dtype(column):
