@@ -244,8 +244,9 @@ def test_analyze_runs_the_quarter_car_once_per_track(simulations):
         ["analyze", "--missing", "-9999", "--gaps", "interpolate"],
         ["iri", "--missing", "-9999", "--gaps", "interpolate", "--segment", "100"],
         ["smoothness"],
+        ["survey", "--missing", "-9999", "--gaps", "interpolate", "--workers", "1", "-o", "-"],
     ],
-    ids=["analyze", "iri", "smoothness"],
+    ids=["analyze", "iri", "smoothness", "survey"],
 )
 def test_a_two_track_command_runs_the_golden_car_once_per_track_and_once_for_the_hri(
     simulations, cli, argv

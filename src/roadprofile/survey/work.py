@@ -13,7 +13,9 @@ from typing import Any
 import numpy as np
 
 from roadprofile.profile import Profile, ProfileError
+from roadprofile.smoothness import one_run_per_road
 from roadprofile.survey.table import LABELS, pack
+from roadprofile.twotrack import TwoTrack
 
 __all__ = ["ISO_BAND", "segment_rows", "survey_file", "survey_files"]
 
@@ -73,6 +75,7 @@ def _rows(path: str, options: Mapping[str, Any], labels: dict) -> list[dict]:
     )
 
 
+@one_run_per_road  # a track's IRI and the pair's MRI share its quarter-car run
 def segment_rows(
     tracks: Mapping[str, Profile],
     *,
@@ -107,7 +110,8 @@ def segment_rows(
 
     labels = dict(labels or {})
     length = float(segment_length)
-    pair = _pair_series(tracks, length)
+    pair = _pair(tracks, length)
+    columns = {} if pair is None else pair.segments
     rows = []
     for name, profile in tracks.items():
         iri = rp.iri(profile, segment_length=length)
@@ -117,7 +121,7 @@ def segment_rows(
         filled = _filled(profile, left, right)
         windows = _class_windows(profile, float(class_window))
         which = _window_of(profile, 0.5 * (left + right), float(class_window))
-        extra = {key: series.reindex(iri.index).to_numpy() for key, series in pair.items()}
+        extra = {key: columns[key].reindex(iri.index).to_numpy() for key in columns}
         for i in range(len(iri)):
             gd_n0, w, road_class = windows[which[i]]
             rows.append(
@@ -150,18 +154,25 @@ def _chosen(path: str, tracks: dict[str, Profile], channels) -> dict[str, Profil
     return {name: tracks[name] for name in channels}
 
 
-def _pair_series(tracks: Mapping[str, Profile], length: float) -> dict:
-    """MRI and HRI per segment when the tracks are LEFT and RIGHT, else nothing."""
-    import roadprofile as rp
+def _pair(tracks: Mapping[str, Profile], length: float) -> TwoTrack | None:
+    """MRI and HRI per segment when the tracks are LEFT and RIGHT, else None."""
+    import pandas as pd
+
+    from roadprofile.smoothness.iri import hri_summary, mri_summary
 
     upper = {name.upper(): profile for name, profile in tracks.items()}
     if len(tracks) != 2 or set(upper) != {"LEFT", "RIGHT"}:
-        return {}
+        return None
     left, right = upper["LEFT"], upper["RIGHT"]
-    return {
-        "mri_m_per_km": rp.mri(left, right, segment_length=length),
-        "hri_m_per_km": rp.hri(left, right, segment_length=length),
-    }
+    mri = mri_summary(left, right, segment_length=length)
+    hri = hri_summary(left, right, segment_length=length)
+    return TwoTrack(
+        left="LEFT",
+        right="RIGHT",
+        mri=mri.overall,
+        hri=hri.overall,
+        segments=pd.DataFrame({"mri_m_per_km": mri.segments, "hri_m_per_km": hri.segments}),
+    )
 
 
 def _filled(profile: Profile, left: np.ndarray, right: np.ndarray) -> np.ndarray:
