@@ -41,7 +41,7 @@ def test_choices_come_from_the_library():
 
 
 def test_exit_statuses_are_one_enum():
-    assert [int(s) for s in ExitStatus] == [0, 1, 2, 3]
+    assert [int(s) for s in ExitStatus] == [0, 1, 2, 3, 130]  # 130: Ctrl-C, 128 + SIGINT
     assert isinstance(main(["iri", "--segment", "-5", "no-such-file.csv"]), int)
 
 

@@ -216,8 +216,10 @@ def test_an_interrupted_command_leaves_no_output_and_resume_finishes(network, tm
     monkeypatch.setattr(executors, "survey_file", interrupted)  # where the executor finds it
     argv = ["survey", str(folder), "-o", str(output), "--workers", "1",
             "--segment", "100", "--class-window", "400"]
-    with pytest.raises(KeyboardInterrupt):
-        main(argv)
+    assert main(argv) == 130  # Ctrl-C: one line, the status a shell gives SIGINT
+    assert capsys.readouterr().err.endswith(
+        "interrupted after 2 file(s); run it again with --resume to go on from there\n"
+    )
     assert not output.exists()
     parts = tmp_path / ".segments.csv.parts"
     assert len(list(parts.iterdir())) == 2
@@ -235,10 +237,8 @@ def test_an_executor_failing_midway_leaves_no_output(network, tmp_path, monkeypa
     folder, _ = network
     output = tmp_path / "segments.parquet"
     monkeypatch.setattr(executors, "ProcessPoolExecutor", lambda max_workers: Counting(2))
-    code = None
-    with pytest.raises(KeyboardInterrupt):
-        code = main(["survey", str(folder), "-o", str(output), "--workers", "2"])
-    assert code is None and not output.exists()
+    code = main(["survey", str(folder), "-o", str(output), "--workers", "2"])
+    assert code == 130 and not output.exists()
     assert [p.name for p in tmp_path.iterdir()] == [".segments.parquet.parts"]
 
 

@@ -84,9 +84,9 @@ def rn_filter(
 # -- public --------------------------------------------------------------------------------
 def ride_number(
     profile: Profile,
+    right: Profile | None = None,
     *,
     segment_length: float | None = None,
-    right: Profile | None = None,
     units: str = "si",
     return_index: bool = False,
     speed_kmh: float = RN_SPEED_KMH,
@@ -101,13 +101,13 @@ def ride_number(
     profile : Profile
         One wheel path (the left one when `right` is given), elevations [m] at spacing `dx`
         [m]; at least 11 m long. Its grade does not matter.
+    right : Profile, optional
+        The second wheel path, same `dx` and aligned grid; only the overlap is used. The
+        RN of the pair is computed from ``PI = sqrt((PI_left^2 + PI_right^2) / 2)``.
     segment_length : float, optional
         Report length [m] (e.g. 100); at most the profile's length. The filter runs once
         over the whole profile and its output is split into segments laid from
         ``profile.start`` (as `roadprofile.iri` does; the last, shorter one is kept).
-    right : Profile, optional
-        The second wheel path, same `dx` and aligned grid; only the overlap is used. The
-        RN of the pair is computed from ``PI = sqrt((PI_left^2 + PI_right^2) / 2)``.
     units : {"si", "us"}
         Only the segment index changes (``distance_m`` or ``distance_ft``): RN and PI are
         dimensionless.

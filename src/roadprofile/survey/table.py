@@ -132,20 +132,32 @@ def read_table(path: str | os.PathLike):
     return frame(read_part(path))
 
 
+def check_writable(path: str | os.PathLike) -> Path:
+    """`path` as a table `write_table` can write, checked before any work is done.
+
+    Raises
+    ------
+    ProfileError
+        For a Parquet file (``.parquet``, ``.pq``) without pyarrow installed.
+    """
+    path = Path(path)
+    if path.suffix.lower() in (".parquet", ".pq") and not has_pyarrow():
+        raise ProfileError(
+            f"{path}: writing Parquet needs pyarrow (pip install 'roadprofile-lab[parquet]'); "
+            "or write a .csv"
+        )
+    return path
+
+
 def write_table(table, path: str | os.PathLike) -> Path:
     """Write a survey table atomically: Parquet (pyarrow) for ``.parquet``, else CSV.
 
     The file appears complete or not at all: the bytes go to a hidden temporary file
     beside it, flushed to disk, then renamed onto `path`.
     """
-    path = Path(path)
+    path = check_writable(path)
     buffer = io.BytesIO()
     if path.suffix.lower() in (".parquet", ".pq"):
-        if not has_pyarrow():
-            raise ProfileError(
-                f"{path}: writing Parquet needs pyarrow (pip install 'roadprofile-lab[parquet]'); "
-                "or write a .csv"
-            )
         table.to_parquet(buffer, index=False, engine="pyarrow")
     else:
         buffer.write(table.to_csv(index=False).encode("utf-8", "surrogateescape"))

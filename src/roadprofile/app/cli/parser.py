@@ -64,7 +64,8 @@ def build_parser() -> argparse.ArgumentParser:
         prog="roadprofile",
         description="Road profiles: passes, detrending, statistics, ISO 8608, IRI, ride.",
         epilog="PATH or FILE '-' reads standard input (CSV unless --format says otherwise). "
-        "Exit status: 0 done, 2 bad input (one line on stderr), 1 an internal error.",
+        "Exit status: 0 done, 2 bad input (one line on stderr), 1 an internal error, "
+        "130 interrupted (Ctrl-C, one line).",
         formatter_class=_HelpFormatter,
     )
     parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")

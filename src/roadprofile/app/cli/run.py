@@ -36,6 +36,19 @@ def _os_error(exc: OSError) -> str:
     return f"{where}{(exc.strerror or str(exc)).lower()}"
 
 
+def _resumable(args) -> str:
+    """For an interrupted survey to a file: how many files are done, and how to go on."""
+    output = getattr(args, "output", None)
+    if args.command != "survey" or not output or output == "-":
+        return ""
+    from pathlib import Path
+
+    target = Path(output)
+    parts = target.parent / f".{target.name}.parts"
+    done = sum(1 for _ in parts.glob("*.*")) if parts.is_dir() else 0
+    return f" after {done} file(s); run it again with --resume to go on from there"
+
+
 def _run(args) -> ExitStatus:
     """The handler's status, or the status of what it raised (the line told on stderr)."""
     command = f"roadprofile {args.command}"
@@ -44,6 +57,9 @@ def _run(args) -> ExitStatus:
         code = args.handler(args)
         sys.stdout.flush()
         return code
+    except KeyboardInterrupt:  # Ctrl-C: one line, not a traceback
+        print(f"{command}: interrupted{_resumable(args)}", file=sys.stderr)
+        return ExitStatus.INTERRUPTED
     except BrokenPipeError:  # `roadprofile analyze | head -1`: the reader has what it wanted
         _silence_stdout()
         return ExitStatus.OK

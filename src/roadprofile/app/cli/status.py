@@ -12,10 +12,12 @@ class ExitStatus(enum.IntEnum):
 
     ``OK`` 0: done. ``INTERNAL`` 1: a bug of ours (one line on stderr). ``BAD_INPUT`` 2:
     bad input or options (one line on stderr). ``SOME_FAILED`` 3: ``survey`` wrote its
-    table, but some files are error rows.
+    table, but some files are error rows. ``INTERRUPTED`` 130 (128 + SIGINT, as a shell
+    reports it): stopped by Ctrl-C (one line on stderr).
     """
 
     OK = 0
     INTERNAL = 1
     BAD_INPUT = 2
     SOME_FAILED = 3
+    INTERRUPTED = 130

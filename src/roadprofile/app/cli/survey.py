@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> ExitStatus:
     from roadprofile.app import documents, text
     from roadprofile.app.progress import bar
     from roadprofile.survey import connect, write_table
+    from roadprofile.survey.table import check_writable
 
     inputs.refuse_us(args)
     if args.workers is not None and args.workers < 1:
@@ -60,6 +61,8 @@ def run(args: argparse.Namespace) -> ExitStatus:
     if args.output == STDIO and args.json:
         raise UsageError("--json: stdout carries the table with -o -; leave --json out")
     read_options = _read_options(args)
+    if args.output != STDIO:
+        check_writable(args.output)  # a missing pyarrow is told before any file is read
     parts = _parts(args.output, args.resume)
     client = connect(args.scheduler) if args.scheduler else None
     try:
