@@ -65,3 +65,16 @@ def test_the_ride_number_of_two_paths_takes_them_positionally_as_mri_does():
     )
     with pytest.raises(TypeError):
         rp.ride_number(left, right, 50.0)  # the segment length stays a keyword
+
+
+def test_an_erd_on_stdin_is_read_as_erd_without_format(monkeypatch, cli):
+    import io
+    import sys
+
+    data = rp.datasets.two_track_path().read_bytes()
+    stdin = io.TextIOWrapper(io.BytesIO(data))
+    monkeypatch.setattr(sys, "stdin", stdin)
+    code, out, err = cli("iri", "-", "--missing", "-9999", "--gaps", "interpolate")
+    assert code == 0, err
+    assert out.splitlines()[0].startswith("<stdin> LEFT: IRI 1.223 m/km")
+    assert "MRI 1.207 m/km, HRI 1.175 m/km" in out

@@ -14,7 +14,7 @@ import os
 import sys
 from collections.abc import Sequence
 
-from roadprofile.app.cli.options import READ_OPTIONS, STDIN_FORMAT, STDIO
+from roadprofile.app.cli.options import READ_OPTIONS, STDIO
 from roadprofile.app.cli.wording import UsageError
 from roadprofile.unitsystem import UNIT_SYSTEMS
 
@@ -54,12 +54,12 @@ def read_options(args: argparse.Namespace) -> dict:
 
 
 def read_one(path: str, args: argparse.Namespace):
-    """One profile from a file, or from stdin for ``-`` (CSV unless --format says)."""
+    """One profile from a file, or from stdin for ``-`` (its format from the content)."""
     import roadprofile as rp
 
     options = read_options(args)
     if path == STDIO:
-        return rp.read(sys.stdin.buffer, format=args.format or STDIN_FORMAT, **options)
+        return rp.read(sys.stdin.buffer, format=args.format, **options)
     return rp.read(path, format=args.format, **options)
 
 
@@ -131,7 +131,7 @@ def read_tracks(args: argparse.Namespace):
             found += [(s, {p.meta.get("channel") or "": p}) for s, p in pairs]
             continue
         source = sys.stdin.buffer if path == STDIO else path
-        fmt = args.format or (STDIN_FORMAT if path == STDIO else None)
+        fmt = args.format  # stdin too: the format from the content (ERD, CRG, else CSV)
         if args.channel is not None:
             profile = rp.read(source, format=fmt, **options)
             tracks = {str(profile.meta.get("channel") or args.channel): profile}

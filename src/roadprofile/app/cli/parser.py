@@ -63,7 +63,8 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="roadprofile",
         description="Road profiles: passes, detrending, statistics, ISO 8608, IRI, ride.",
-        epilog="PATH or FILE '-' reads standard input (CSV unless --format says otherwise). "
+        epilog="PATH or FILE '-' reads standard input (its format from the content, as for a "
+        "file, unless --format says). "
         "Exit status: 0 done, 2 bad input (one line on stderr), 1 an internal error, "
         "130 interrupted (Ctrl-C, one line).",
         formatter_class=_HelpFormatter,
@@ -342,7 +343,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     _add_units(ride, systems=False)
     ride.add_argument(
-        "--format", choices=FORMATS, help="file format (default: from the content; - : csv)"
+        "--format", choices=FORMATS, help="file format (default: from the content, of - too)"
     )
     # ride's own default: a file of LEFT and RIGHT is both tracks (not "the only channel")
     _add_channel_and_gaps(
@@ -504,7 +505,7 @@ def _add_read_options(
         "--dx", type=float, help="resample onto this spacing [m] (default: as read)"
     )
     parser.add_argument(
-        "--format", choices=FORMATS, help="file format (default: from the content; - : csv)"
+        "--format", choices=FORMATS, help="file format (default: from the content, of - too)"
     )
     _add_channel_and_gaps(parser, tracks=tracks)
 
