@@ -56,7 +56,7 @@ def test_response_is_the_quarter_car_equations_of_motion_with_the_250_mm_average
 @pytest.mark.parametrize("n", [0.031, 0.066, 0.27, 0.61, 1.43])
 def test_discrete_response_is_what_iri_filter_does_to_a_sampled_sine(n, dx):
     if n >= 0.5 / dx:
-        pytest.skip("above Nyquist")
+        pytest.skip(f"n = {n} cycles/m is above the Nyquist frequency of dx = {dx} m")
     measured = sine_response(n, dx)
     assert measured == pytest.approx(abs(iso8608.iri_response(n, dx=dx)), rel=1e-6)
 

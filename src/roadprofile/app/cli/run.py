@@ -41,10 +41,9 @@ def _resumable(args) -> str:
     output = getattr(args, "output", None)
     if args.command != "survey" or not output or output == "-":
         return ""
-    from pathlib import Path
+    from roadprofile.app.cli.survey import parts_dir
 
-    target = Path(output)
-    parts = target.parent / f".{target.name}.parts"
+    parts = parts_dir(output)
     done = sum(1 for _ in parts.glob("*.*")) if parts.is_dir() else 0
     return f" after {done} file(s); run it again with --resume to go on from there"
 

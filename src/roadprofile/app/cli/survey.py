@@ -25,6 +25,14 @@ def _read_options(args: argparse.Namespace) -> dict:
     return {k: v for k, v in options.items() if v is not None}
 
 
+def parts_dir(output: str):
+    """The hidden folder beside the table where a survey keeps a part per finished file."""
+    from pathlib import Path
+
+    target = Path(output)
+    return target.parent / f".{target.name}.parts"
+
+
 def _parts(output: str, resume: bool):
     """The hidden parts directory beside the output; without --resume, a fresh one."""
     import shutil
@@ -37,7 +45,7 @@ def _parts(output: str, resume: bool):
     target = Path(output)
     if target.is_dir():
         raise UsageError(f"-o: {output} is a directory; give a .parquet or .csv file")
-    parts = target.parent / f".{target.name}.parts"
+    parts = parts_dir(output)
     if not resume and parts.exists():
         shutil.rmtree(parts)
     return parts
