@@ -259,9 +259,7 @@ def histogram(
     The source paper (``seed/000_086f5f0df302ac7e``), section 3 and Fig. 12: Sturges'
     groups ``n = 1 + 3.32 log10(N)``, the histogram and the fitted normal distribution.
     """
-    from scipy.stats import norm
-
-    from roadprofile.stats import describe
+    from roadprofile.stats import describe, normal_density
     from roadprofile.stats import histogram as counts_in_groups
 
     scale = _scale(units)
@@ -286,7 +284,7 @@ def histogram(
     if normal:
         mean, std = stats.mean * scale, stats.std * scale
         x = np.linspace(min(edges[0], mean - 3 * std), max(edges[-1], mean + 3 * std), 400)
-        ax.plot(x, norm.pdf(x, mean, std), color="#d62728", linewidth=1.8, label="normal")
+        ax.plot(x, normal_density(x, mean, std), color="#d62728", linewidth=1.8, label="normal")
     ax.set_xlabel(f"elevation [{unit}]")
     ax.set_ylabel(f"probability density [1/{unit}]")
     corner_note(ax, _stats_text(stats, scale, unit))
@@ -595,3 +593,4 @@ def _last_width(starts: np.ndarray) -> float:
             parameter="segment_length",
         )
     return float(starts[-1] - starts[-2])
+

@@ -15,7 +15,14 @@ import numpy as np
 from roadprofile.checks import refused
 from roadprofile.profile import Profile, ProfileError
 
-__all__ = ["NORMALITY_TESTS", "ProfileStats", "describe", "histogram", "sturges_groups"]
+__all__ = [
+    "NORMALITY_TESTS",
+    "ProfileStats",
+    "describe",
+    "histogram",
+    "normal_density",
+    "sturges_groups",
+]
 
 
 # The tests come from statsmodels' own modules of them (a few ms), not from
@@ -288,3 +295,14 @@ def histogram(profile: Profile, bins: int | str | np.ndarray = "sturges"):
     )
     with refused(bins, "bins", expected):
         return np.histogram(z, bins=bins)
+
+
+def normal_density(x: np.ndarray, mean: float, std: float) -> np.ndarray:
+    """The normal distribution's density at `x`, in the operations of
+    ``scipy.stats.norm.pdf(x, mean, std)``, so the same numbers without importing
+    scipy.stats (0.4 s): ``exp(-z^2/2) / sqrt(2 pi) / std``, ``z = (x - mean) / std``.
+
+    The fitted normal curve of the source paper's Fig. 12 (`roadprofile.plot.histogram`).
+    """
+    z = (np.asarray(x, dtype=float) - mean) / std
+    return np.exp(-(z**2) / 2.0) / np.sqrt(2 * np.pi) / std

@@ -14,8 +14,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
-from scipy import linalg
-from scipy.optimize import linear_sum_assignment
 
 from roadprofile import checks
 from roadprofile.profile import ProfileError
@@ -386,6 +384,8 @@ class HalfCar:
         ``frequency_hz = sqrt(l1 l2)/2pi``, ``damping_ratio = -(l1 + l2)/(2 sqrt(l1 l2))``
         (> 1) and ``damped_hz = 0``, the same formulas as for a complex pair.
         """
+        from scipy import linalg  # here: unpickling a car (a report's figures) needs no scipy
+
         masses = np.diag(self.mass_matrix())
         omega2, shapes = linalg.eigh(self.stiffness_matrix(), self.mass_matrix())
         undamped_label = _assign(_energy(shapes, masses))
@@ -461,6 +461,8 @@ def _energy(shapes: np.ndarray, masses: np.ndarray) -> np.ndarray:
 
 def _assign(energy: np.ndarray) -> np.ndarray:
     # label of each mode (column): the coordinate index, each used once, maximising energy
+    from scipy.optimize import linear_sum_assignment
+
     modes, coordinates = linear_sum_assignment(-energy.T)
     return coordinates[np.argsort(modes)]
 

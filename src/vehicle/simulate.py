@@ -11,7 +11,6 @@ from typing import Any, NamedTuple
 
 import numpy as np
 import pandas as pd
-from scipy import linalg, signal
 
 from roadprofile import checks
 from roadprofile.checks import positive
@@ -60,6 +59,8 @@ class _Road(NamedTuple):
 
 
 def _modes(a: np.ndarray) -> _Modes:
+    from scipy import linalg  # here: the module loads without scipy (the report's figures)
+
     eigenvalues, vectors = linalg.eig(a)
     condition = np.linalg.cond(vectors)
     if not condition < _MAX_CONDITION:
@@ -396,6 +397,8 @@ class _Recursion:
         np.cumsum(work, axis=0, out=work)
         np.multiply(work, self.power[:width], out=work)
         if direct is not None:
+            from scipy import signal
+
             for column, i in enumerate(self.direct):
                 section = np.array([[1.0, 0.0, 0.0, 1.0, -self.poles[i], 0.0]])
                 zi = [[self.carry[i], 0.0]]

@@ -10,7 +10,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from scipy import fft, signal
 
 from roadprofile import checks
 from roadprofile.profile import ProfileError
@@ -148,6 +147,8 @@ def weighting_filter(fs, weighting="k"):
         return 2.0 * fs * math.tan(math.pi * f_hz / fs)
 
     zeros, poles, gain = _analog_zpk(w, prewarp, band_limit=w.f2 < nyquist)
+    from scipy import signal  # here: the module loads without scipy (the report's figures)
+
     zd, pd_, kd = signal.bilinear_zpk(zeros, poles, gain, fs)
     return signal.zpk2sos(zd, pd_, kd)
 
@@ -259,6 +260,8 @@ def _slowest_decay(name):
 
 
 def _weigh_fft(x, fs, name):
+    from scipy import fft
+
     pad = math.ceil(_TIME_ALIAS_DECAY / _slowest_decay(name) * fs)
     n_fft = fft.next_fast_len(x.size + pad, real=True)
     spectrum = fft.rfft(x, n_fft)
@@ -267,6 +270,8 @@ def _weigh_fft(x, fs, name):
 
 
 def _weigh_iir(x, fs, name):
+    from scipy import signal
+
     return signal.sosfilt(weighting_filter(fs, name), x)
 
 

@@ -134,9 +134,12 @@ def run_analyze(args: argparse.Namespace) -> ExitStatus:
     if args.report == STDIO:
         raise UsageError("--report: stdout carries the table; use `roadprofile report -o -`")
     if args.report:
+        from roadprofile.app import figure_workers
         from roadprofile.io.atomic import check_folder
 
+
         check_folder(args.report)  # told before the work, as survey tells its -o
+        figure_workers.start()  # their imports on the other core, while this one analyses
     analyses, source = _analysis(args, ride=bool(args.report))
     # the report first: if it cannot be written, the one line of error is all the output
     written = _write_report(analyses[0], args.report) if args.report else None
@@ -158,7 +161,7 @@ def run_analyze(args: argparse.Namespace) -> ExitStatus:
 
 def run_report(args: argparse.Namespace) -> ExitStatus:
     """``report``: the HTML report of the analysis (``-o -``: on stdout)."""
-    from roadprofile.app import documents
+    from roadprofile.app import documents, figure_workers
 
     inputs.refuse_us(args)
     _refuse_unused(args, report=True)
@@ -168,6 +171,7 @@ def run_report(args: argparse.Namespace) -> ExitStatus:
         from roadprofile.io.atomic import check_folder
 
         check_folder(args.output)
+    figure_workers.start()  # their imports on the other core, while this process analyses
     analyses, source = _analysis(args, ride=True)
     written = _write_report(analyses[0], args.output)
     if written == STDIO:

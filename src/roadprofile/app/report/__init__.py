@@ -14,6 +14,7 @@ from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
+from roadprofile.app import figure_workers
 from roadprofile.app.analysis import AVERAGE, SURVEY_FIELDS
 from roadprofile.app.report import ride, sections, smoothness
 from roadprofile.app.report.cells import FOLD_ROWS, METRIC_NAMES, Cell, Row, track_text
@@ -130,9 +131,20 @@ def context(analysis) -> dict[str, Any]:
     """
     import roadprofile
 
+    with figure_workers.drawing():  # the figures: drawn in parallel where workers are
+        return _context(analysis, roadprofile.__version__)
+
+
+def _context(analysis, version: str) -> dict[str, Any]:
+    # the sections of the costliest figures first (the PSD's log axes, the ride's panels):
+    # where figure workers draw them, they start on those while the rest is asked for
+    costliest = {
+        "psd": sections.psd_section(analysis),
+        "ride": ride.ride_section(analysis),
+    }
     return {
         "title": _title(analysis),
-        "version": roadprofile.__version__,
+        "version": version,
         "sections": SECTIONS,
         "average": AVERAGE,
         "header": _header(analysis),
@@ -141,12 +153,11 @@ def context(analysis) -> dict[str, Any]:
         "passes": sections.passes_section(analysis),
         "profile": sections.profile_section(analysis),
         "statistics": sections.statistics_section(analysis),
-        "psd": sections.psd_section(analysis),
         "iri": sections.iri_section(analysis),
         "smoothness": smoothness.smoothness_section(analysis),
         "paths": smoothness.paths_section(analysis),
-        "ride": ride.ride_section(analysis),
         "methods": ride.methods_section(analysis),
+        **costliest,
     }
 
 

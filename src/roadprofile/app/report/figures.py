@@ -8,6 +8,7 @@ from collections.abc import Callable
 from typing import Any, NamedTuple
 
 from roadprofile import decimation
+from roadprofile.app.figure_workers import deferred
 from roadprofile.app.report.cells import detrend_text, feet, ride_table
 
 #: Resolution of the embedded PNG figures [dots per inch].
@@ -154,6 +155,7 @@ def _legend_room(fig, pad_in: float = 0.1) -> None:
     fig.subplots_adjust(right=1.0 - right_in / width)
 
 
+@deferred
 def passes_figure(analysis) -> dict:
     import roadprofile as rp
 
@@ -169,6 +171,7 @@ def passes_figure(analysis) -> dict:
     return _figure(draw, (9.0, 3.6), "the passes overlaid", margins)
 
 
+@deferred
 def road_figure(analysis) -> dict:
     import roadprofile as rp
 
@@ -181,6 +184,7 @@ def road_figure(analysis) -> dict:
     return _figure(draw, (9.0, 3.2), "the detrended average profile", _PLAIN._replace(left=0.77))
 
 
+@deferred
 def histogram_figure(analysis, label: str) -> dict:
     import roadprofile as rp
 
@@ -192,6 +196,7 @@ def histogram_figure(analysis, label: str) -> dict:
     return _figure(draw, (6.6, 4.4), "histogram of the elevations with a normal curve")
 
 
+@deferred
 def psd_figure(analysis) -> dict:
     import roadprofile as rp
 
@@ -204,6 +209,7 @@ def psd_figure(analysis) -> dict:
     )
 
 
+@deferred
 def iri_figure(analysis) -> dict:
     import roadprofile as rp
 
@@ -234,6 +240,7 @@ def _ride_quantities(metric: str) -> dict[str, str]:
     return panels
 
 
+@deferred
 def ride_figure(analysis) -> dict:
     from vehicle import plot
 
@@ -257,6 +264,7 @@ def ride_figure(analysis) -> dict:
     )
 
 
+@deferred
 def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
     base = analysis.smoothness.settings["base_length_m"]
 

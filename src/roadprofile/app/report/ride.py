@@ -199,7 +199,8 @@ def car_caption(analysis) -> str:
 
 
 def versions() -> str:
-    import matplotlib
+    from importlib.metadata import version
+
     import numpy
     import pandas
     import scipy
@@ -209,5 +210,5 @@ def versions() -> str:
     return (
         f"roadprofile {roadprofile.__version__}, Python {platform.python_version()}, "
         f"NumPy {numpy.__version__}, SciPy {scipy.__version__}, pandas {pandas.__version__}, "
-        f"matplotlib {matplotlib.__version__}."
+        f"matplotlib {version('matplotlib')}."  # its metadata: the figure workers import it
     )

@@ -1,0 +1,214 @@
+"""The report's figures drawn by worker processes, beside the command's analysis.
+
+Beyond its analysis, a report's cost is matplotlib: its import, and the drawing of each
+figure (issue 19). A command that writes a report calls `start` before it reads anything:
+that starts a fork server (`roadprofile.workers`) which imports what a figure needs
+(`FIGURE_MODULES`) on the other core, while this process analyses. The report then builds
+its page inside `drawing()`: each figure function marked `deferred` hands its figure to a
+pool of workers forked from that server (started in the background by `start`, warm when
+the analysis ends) and returns an empty dict at once; on leaving the block the dicts are
+filled in with the figures the workers drew, in parallel. The page is the same, byte for
+byte: the same functions draw the figures, from a pickled copy of their arguments.
+
+Without `start` (the library's own `roadprofile.app.report.write`, an in-process test), or
+with ``ROADPROFILE_FIGURE_WORKERS=0``, each figure is drawn where it is asked for. If the
+workers cannot be had (no fork server on the platform, a worker killed, an argument that
+cannot be pickled), the figures not yet drawn are drawn in this process: the report is
+written all the same.
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import contextvars
+import functools
+import importlib
+import os
+import threading
+import types
+from collections.abc import Callable, Iterator
+from typing import Any
+
+from roadprofile import workers
+from roadprofile.profile import ProfileError
+
+__all__ = ["FIGURE_MODULES", "WORKERS_VARIABLE", "deferred", "drawing", "start", "wanted"]
+
+#: The environment variable that sets the number of figure workers (0: draw in-process).
+WORKERS_VARIABLE = "ROADPROFILE_FIGURE_WORKERS"
+_DEFAULT_WORKERS = 2
+_MAX_WORKERS = 16
+
+#: What a figure worker imports, by its fork server, while the command analyses: matplotlib
+#: on the Agg canvas, PNG encoding, the figure functions, and what their arguments (the
+#: analysis, pickled) are made of. None of it imports scipy (0.6-1 s more).
+FIGURE_MODULES = (
+    "numpy",
+    "pandas",
+    "matplotlib.figure",
+    "matplotlib.backends.backend_agg",
+    "PIL.Image",
+    "PIL.PngImagePlugin",
+    "roadprofile.plot",
+    "vehicle.plot",
+    "vehicle.sweep",
+    "roadprofile.app.analysis",
+    "roadprofile.app.report.figures",
+)
+
+# the figures asked for inside `drawing()`: (dict to fill, future or None, job)
+_JOBS: contextvars.ContextVar[list | None] = contextvars.ContextVar("figure_jobs", default=None)
+_POOL: dict = {}  # "pool": the workers' executor, "ready": set once it is (or failed)
+
+
+def wanted() -> int:
+    """The number of figure workers ``ROADPROFILE_FIGURE_WORKERS`` asks for (default 2)."""
+    text = os.environ.get(WORKERS_VARIABLE, "").strip()
+    if not text:
+        return _DEFAULT_WORKERS
+    try:
+        count = int(text)
+    except ValueError:
+        count = -1
+    if not 0 <= count <= _MAX_WORKERS:
+        raise ProfileError(
+            f"{WORKERS_VARIABLE}={text!r}: expected a whole number of figure workers from 0 "
+            f"(draw in the command's process) to {_MAX_WORKERS}"
+        )
+    return count
+
+
+def start() -> None:
+    """Start the figure workers: their fork server at once (it imports `FIGURE_MODULES`
+    on the other core while this process does its own work), and, in a thread of this
+    process, their pool, whose workers start as soon as the fork server has imported them.
+    Nothing with ``ROADPROFILE_FIGURE_WORKERS=0``, or if started already."""
+    count = wanted()
+    if count == 0 or _POOL:
+        return
+    workers.start_early(FIGURE_MODULES)
+    _POOL["ready"] = threading.Event()
+    atexit.register(_stop)  # if the command ends before its report (an error)
+    threading.Thread(
+        target=_start_pool, args=(count,), name="roadprofile-figure-workers", daemon=True
+    ).start()
+
+
+def _start_pool(count: int) -> None:
+    """Make the pool and have each worker started (a fork server forks a worker once its
+    imports are done: this thread waits for that, not the command's)."""
+    from concurrent.futures import ProcessPoolExecutor
+    from multiprocessing.reduction import ForkingPickler
+
+    ForkingPickler.register(types.MappingProxyType, _reduce_mapping_proxy)
+    try:
+        pool = ProcessPoolExecutor(
+            max_workers=count,
+            mp_context=workers.context(FIGURE_MODULES),
+            initializer=workers.watch_parent,
+            initargs=(os.getpid(),),
+        )
+        # one task per worker, asked for at once: the pool starts a worker for each (it
+        # starts one only when none is idle), and each its wait for the fork server here
+        for started in [pool.submit(os.getpid) for _ in range(count)]:
+            started.result()
+        _POOL["pool"] = pool
+    except Exception:  # noqa: BLE001 - no workers: the figures are drawn in this process
+        pass
+    finally:
+        _POOL["ready"].set()
+
+
+def _pool():
+    """The figure workers' pool, once started; None without one."""
+    ready = _POOL.get("ready")
+    if ready is None:
+        return None
+    ready.wait()
+    return _POOL.get("pool")
+
+
+def _stop() -> None:
+    """Let the workers go (they exit), once the report has its figures: a next report of
+    this process starts its own (`start`)."""
+    pool = _pool()
+    _POOL.clear()
+    atexit.unregister(_stop)
+    if pool is not None:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+def deferred(function: Callable[..., dict]) -> Callable[..., dict]:
+    """Mark a figure function (arguments -> the figure's dict) as one `drawing` may hand
+    to the figure workers: inside the block, a call returns an empty dict, filled in when
+    the block ends. The workers take the figures in the order they are asked for: a report
+    asks for its costliest first, so that the workers end together."""
+
+    @functools.wraps(function)
+    def figure(*args: Any, **kwargs: Any) -> dict:
+        jobs = _JOBS.get()
+        if jobs is None:
+            return function(*args, **kwargs)
+        job = (function.__module__, function.__name__, args, kwargs)
+        drawn: dict = {}
+        jobs.append((drawn, _submitted(job), job))
+        return drawn
+
+    return figure
+
+
+def _submitted(job: tuple):
+    """The future of `job` drawn by a worker; None if it cannot be handed to one."""
+    pool = _pool()
+    if pool is None:
+        return None
+    try:
+        return pool.submit(_draw, *job)
+    except Exception:  # noqa: BLE001 - a broken pool: drawn in this process
+        return None
+
+
+@contextlib.contextmanager
+def drawing() -> Iterator[None]:
+    """The block in which a report asks for its figures: each handed to the figure workers
+    when `start` started them, and all drawn when the block ends; else each drawn where it
+    is asked for."""
+    if not _POOL:
+        yield
+        return
+    jobs: list = []
+    token = _JOBS.set(jobs)
+    try:
+        yield
+        for drawn, future, job in jobs:
+            drawn.update(_result(future, job))
+    finally:
+        _JOBS.reset(token)
+        _stop()  # on an error too: the figures not drawn yet are cancelled
+
+
+def _result(future, job: tuple) -> dict:
+    """The figure a worker drew; drawn here if it could not (the same function: an error
+    of the figure itself is raised here, as without workers)."""
+    if future is not None:
+        try:
+            return future.result()
+        except Exception:  # noqa: BLE001 - e.g. a worker killed: drawn below
+            pass
+    return _draw(*job)
+
+
+def _draw(module: str, name: str, args: tuple, kwargs: dict) -> dict:
+    """The figure of ``module.name(*args, **kwargs)``, drawn here (in a worker: at once)."""
+    function = getattr(importlib.import_module(module), name)
+    return function.__wrapped__(*args, **kwargs)
+
+
+def _mapping_proxy(mapping: dict) -> types.MappingProxyType:
+    return types.MappingProxyType(mapping)
+
+
+def _reduce_mapping_proxy(proxy: types.MappingProxyType):
+    """A read-only mapping of the analysis, pickled as the dict it shows."""
+    return _mapping_proxy, (dict(proxy),)

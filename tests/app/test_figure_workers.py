@@ -1,0 +1,158 @@
+"""The report's figures drawn by worker processes (roadprofile.app.figure_workers).
+
+The command's report must be the same, byte for byte, whether its figures are drawn by the
+workers or in its own process; the workers must really draw them (the command's process
+never imports matplotlib); a worker that dies costs nothing but time; the workers' imports
+hold no scipy (what makes them ready before the analysis ends); and they die with the
+command.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import psutil
+import pytest
+
+SRC = Path(__file__).resolve().parents[2] / "src"
+
+# the command's report, and whether this process imported matplotlib (the workers drew)
+_REPORT = """
+import sys
+sys.path.insert(0, {src!r})
+from roadprofile.app.cli.run import main
+{before}
+code = main(["report", "-o", {out!r}])
+print(code, "matplotlib" in sys.modules)
+"""
+
+
+def _report(tmp_path: Path, name: str, workers: str, before: str = "") -> tuple[str, str]:
+    out = tmp_path / f"{name}.html"
+    script = _REPORT.format(src=str(SRC), out=str(out), before=before)
+    env = dict(os.environ, ROADPROFILE_FIGURE_WORKERS=workers, PYTHONPATH=str(SRC))
+    done = subprocess.run(
+        [sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300
+    )
+    assert done.returncode == 0, done.stderr
+    return done.stdout.split()[-2:], _without_time(out.read_text(encoding="utf-8"))
+
+
+def _without_time(page: str) -> str:
+    """The page without its creation time (to the minute: two runs may straddle one)."""
+    return re.sub(r"\d{4}-\d\d-\d\d \d\d:\d\d", "<created>", page)
+
+
+def test_the_report_is_the_same_drawn_by_the_workers_or_in_process(tmp_path):
+    (code, imported), by_workers = _report(tmp_path, "workers", "2")
+    assert (code, imported) == ("0", "False")  # the workers drew every figure
+    (code, imported), in_process = _report(tmp_path, "here", "0")
+    assert (code, imported) == ("0", "True")
+    assert by_workers.count("data:image/png;base64,") == 7
+    assert by_workers == in_process
+
+
+def test_a_killed_worker_costs_only_time_the_figures_are_drawn_here(tmp_path):
+    # both workers killed once started: every figure is drawn in the command's process
+    kill = """
+import os, signal
+from roadprofile.app import figure_workers
+figure_workers.start()
+pool = figure_workers._pool()
+for pid in list(pool._processes):
+    os.kill(pid, signal.SIGKILL)
+"""
+    (code, imported), page = _report(tmp_path, "killed", "2", before=kill)
+    assert (code, imported) == ("0", "True")
+    (_, _), in_process = _report(tmp_path, "here", "0")
+    assert page == in_process
+
+
+def test_a_bad_number_of_figure_workers_is_refused_naming_the_variable(tmp_path):
+    env = dict(os.environ, ROADPROFILE_FIGURE_WORKERS="many", PYTHONPATH=str(SRC))
+    done = subprocess.run(
+        [sys.executable, "-m", "roadprofile", "report", "-o", str(tmp_path / "r.html")],
+        capture_output=True, text=True, env=env, timeout=120,
+    )
+    assert done.returncode == 2
+    assert "ROADPROFILE_FIGURE_WORKERS='many'" in done.stderr
+    assert "from 0" in done.stderr
+    assert not (tmp_path / "r.html").exists()
+
+
+def test_the_figure_workers_import_no_scipy():
+    # what lets the workers be ready before the analysis ends: their fork server imports
+    # matplotlib and what the analysis is made of, and none of it imports scipy
+    code = f"""
+import importlib, sys
+sys.path.insert(0, {str(SRC)!r})
+from roadprofile.app.figure_workers import FIGURE_MODULES
+for name in ("roadprofile.lifeline", *FIGURE_MODULES):
+    importlib.import_module(name)
+print(sorted({{m.split(".")[0] for m in sys.modules}} & {{"scipy", "statsmodels"}}))
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=str(SRC)))
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
+def _alive(processes):
+    return [p for p in processes if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
+
+
+def test_the_figure_workers_exit_when_the_command_is_killed(tmp_path):
+    # the fork server and the workers are started at once; SIGKILL of the command while it
+    # analyses leaves none of them alive
+    env = dict(os.environ, ROADPROFILE_FIGURE_WORKERS="2", PYTHONPATH=str(SRC))
+    run = subprocess.Popen(
+        [sys.executable, "-m", "roadprofile", "report", "-o", str(tmp_path / "r.html")],
+        stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, env=env,
+    )
+    children = []
+    try:
+        main_process = psutil.Process(run.pid)
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and run.poll() is None:
+            children = main_process.children(recursive=True)
+            if len(children) >= 3:  # the fork server and its two workers
+                break
+            time.sleep(0.02)
+        assert len(children) >= 3, run.communicate()[1] if run.poll() is not None else ""
+        run.kill()
+        run.wait(timeout=10)
+        deadline = time.monotonic() + 5
+        while _alive(children) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        assert _alive(children) == []
+    finally:
+        if run.poll() is None:
+            run.kill()
+        for process in _alive(children):
+            process.kill()
+        run.communicate()
+
+
+def test_the_normal_curve_is_scipys_exactly():
+    from scipy.stats import norm
+
+    from roadprofile.stats import normal_density
+
+    x = np.linspace(-0.02, 0.03, 20_001)
+    for mean, std in [(0.0, 1.0), (0.004, 0.0031), (-1e-3, 2e-5)]:
+        assert np.array_equal(normal_density(x, mean, std), norm.pdf(x, mean, std))
+
+
+@pytest.mark.parametrize("name", ["vehicle.halfcar", "vehicle.sweep", "vehicle.plot"])
+def test_the_ride_models_import_without_scipy(name):
+    code = f"import sys; sys.path.insert(0, {str(SRC)!r}); import {name}; " \
+           "print('scipy' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=str(SRC)))
+    assert done.stdout.strip() == "False", done.stderr
