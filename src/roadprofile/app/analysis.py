@@ -7,17 +7,14 @@ with the notes and warnings a reader must see beside the numbers.
 
 from __future__ import annotations
 
-import dataclasses
 import datetime
-import math
 from collections.abc import Mapping, Sequence
-from typing import TYPE_CHECKING, Any, TypedDict
+from typing import TYPE_CHECKING, Any
 
-import numpy as np
-
-from roadprofile.app.conditions import iri_condition
+from roadprofile.app.analysis_result import Analysis, Settings
 from roadprofile.app.detrended import DETREND_NONE, chosen, detrend_by
 from roadprofile.app.expected import ExpectedIri, expected_iri_of
+from roadprofile.app.iri_intervals import IRI_INTERVALS_M, IRI_MIN_INTERVALS, iri_interval
 from roadprofile.app.labels import (
     AVERAGE,
     SURVEY_FIELDS,
@@ -37,7 +34,9 @@ from roadprofile.app.plausibility import (
     filled_warnings,
     implausible,
 )
-from roadprofile.app.smoothness_details import SmoothnessDetails, smoothness_details
+from roadprofile.app.repeatable import REPEATABILITY_THRESHOLD, repeatable
+from roadprofile.app.ride_sweep import changed_parameters, checked_speeds, ride_sweep
+from roadprofile.app.smoothness_details import smoothness_details
 from roadprofile.checks import positive
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness import one_run_per_road
@@ -46,18 +45,16 @@ if TYPE_CHECKING:
     import pandas as pd
 
     from roadprofile.app.smoothness import Smoothness
-    from roadprofile.iso8608 import Iso8608Fit
-    from roadprofile.spectrum import Spectrum
-    from roadprofile.stats import ProfileStats
-    from vehicle.halfcar import HalfCar
-    from vehicle.sweep import Thresholds
 
-# the names of the application layer's analysis, wherever each is made (labels, notes,
-# plausibility, expected IRI, pairs): one import for the command line and the views
+# the names of the application layer's analysis, wherever each is made (the result, labels,
+# notes, plausibility, expected IRI, pairs, intervals, repeatability): one import for the
+# command line and the views
 __all__ = [
     "AVERAGE",
     "DETREND_NONE",
     "FILLED_WARNING_FRACTION",
+    "IRI_INTERVALS_M",
+    "IRI_MIN_INTERVALS",
     "NOTE_SECTIONS",
     "PLAUSIBLE_IRI_M_PER_KM",
     "PLAUSIBLE_STEP_SLOPE",
@@ -79,194 +76,6 @@ __all__ = [
     "printable",
     "survey_fields",
 ]
-#: AASHTO R 56 (as ProVAL applies it): the least IRI-filtered cross-correlation of
-#: repeated runs of one profiler for them to count as repeatable.
-REPEATABILITY_THRESHOLD = 0.92
-#: Interval lengths [m] the IRI is reported over by default (see `iri_interval`).
-IRI_INTERVALS_M = (10.0, 20.0, 25.0, 50.0, 100.0, 200.0, 500.0, 1000.0)
-#: Default number of IRI intervals at least (the interval is the longest that gives them).
-IRI_MIN_INTERVALS = 8
-
-
-class Settings(TypedDict):
-    """What `analyze` was asked: read by key, as the JSON document lists it."""
-
-    detrend: str
-    detrend_options: dict[str, float]
-    max_shift_m: float
-    speeds_kmh: tuple[float, ...]
-
-
-@dataclasses.dataclass(frozen=True, eq=False)
-class Analysis:
-    """Everything computed about one section; every output is a view of it.
-
-    Attributes
-    ----------
-    title : str
-        Heading of a report.
-    created : datetime.datetime
-        When the analysis was made (local time, with its UTC offset).
-    sources : tuple of str
-        Where each pass came from (its file), in the order of `passes`.
-    labels : tuple of str
-        A distinct label per pass (`pass_labels`); never `AVERAGE`.
-    passes : tuple of Profile
-        The passes as read.
-    aligned : tuple of Profile
-        The passes aligned on the first pass's grid; empty for one pass.
-    average : Profile
-        The average of the passes, or the only pass; not detrended.
-    detrended : dict of str to Profile
-        Each pass detrended, by label, then `AVERAGE` (the `road`) for several passes.
-    stats : dict of str to ProfileStats
-        ``roadprofile.describe`` of each profile of `detrended`.
-    fits : dict of str to Iso8608Fit or None
-        ``roadprofile.iso8608.fit`` of each profile of `detrended` (None: too short).
-    iris : dict of str to float or None
-        IRI [m/km] of each profile of `detrended` (None: too short).
-    repeatability : pandas.DataFrame or None
-        ``roadprofile.repeatability(passes)``; None for one pass.
-    repeatable : bool or None
-        Whether every pair's IRI-filtered cross-correlation reaches
-        `REPEATABILITY_THRESHOLD`; None when it could not be computed.
-    spectrum : Spectrum or None
-        The PSD of `road` the ISO 8608 fit used.
-    iri_segments : pandas.Series or None
-        IRI of `road` per interval of `iri_segment_length` [m/km].
-    iri_segment_length : float
-        The interval [m].
-    survey : dict of str to str or None
-        The fields of `SURVEY_FIELDS`: given, else from the files' headers, else None.
-    car : vehicle.HalfCar or None
-        The car of the ride; None when no ride was asked for.
-    thresholds : vehicle.sweep.Thresholds or None
-        The limits of the ride verdict.
-    sweep : pandas.DataFrame or None
-        ``vehicle.sweep(car, road, speeds_kmh)``, a row per speed simulated.
-    settings : Settings
-        ``detrend``, ``detrend_options``, ``max_shift_m``, ``speeds_kmh`` (empty: no ride).
-    assumed_units : dict of str to tuple of str
-        Per pass label, the quantities whose unit the file did not give (metres assumed).
-    warnings : tuple of str
-        What a reader must not miss: implausible results (likely unit mistakes) and
-        passes less repeatable than `REPEATABILITY_THRESHOLD`.
-    notes : dict of str to tuple of str
-        Per section (`NOTE_SECTIONS`): warnings raised while computing it, what could not
-        be computed and why, and what was assumed.
-    track : str or None
-        The channel (wheel path) analysed, for a file of several; None for one.
-    smoothness : roadprofile.app.smoothness.Smoothness or None
-        The ride statistics of `road` (IRI and Ride Number per segment, profilograph index,
-        must-grind bumps, localized roughness), when asked for.
-    pair : TwoTrack or None
-        For a file of two wheel paths, `pair_of` the two tracks' analyses: ``left``,
-        ``right``, ``iri`` (of each road), ``mri``, ``hri`` [m/km], ``segments``, ``sweep``
-        (by attribute or, as a dict, by key).
-    expected_iris : dict of str to ExpectedIri or None
-        `expected_iri_of` each fit of `fits`: the IRI a Gaussian road of the fitted
-        spectrum, and of its class, would have on average.
-    smoothness_details : roadprofile.app.smoothness_details.SmoothnessDetails or None
-        With `smoothness`: the continuous IRI of `road`, the threshold in m/km and the
-        constants the smoothness ran with.
-    class_limits : (float, float) or None
-        The Gd(n0) limits [m^3] of the ISO 8608 class of `fit` (upper: inf for the last).
-    car_changed : tuple of str
-        The parameters of `car` that differ from the source paper's Table 1.
-    """
-
-    title: str
-    created: datetime.datetime
-    sources: tuple[str, ...]
-    labels: tuple[str, ...]
-    passes: tuple[Profile, ...]
-    aligned: tuple[Profile, ...]
-    average: Profile
-    detrended: Mapping[str, Profile]
-    stats: Mapping[str, ProfileStats]
-    fits: Mapping[str, Iso8608Fit | None]
-    iris: Mapping[str, float | None]
-    repeatability: pd.DataFrame | None
-    repeatable: bool | None
-    spectrum: Spectrum | None
-    iri_segments: pd.Series | None
-    iri_segment_length: float
-    survey: Mapping[str, str | None]
-    car: HalfCar | None
-    thresholds: Thresholds | None
-    sweep: pd.DataFrame | None
-    settings: Settings
-    assumed_units: Mapping[str, tuple[str, ...]]
-    warnings: tuple[str, ...]
-    notes: Mapping[str, tuple[str, ...]]
-    track: str | None = None
-    smoothness: Smoothness | None = None
-    pair: TwoTrack | None = None
-    expected_iris: Mapping[str, ExpectedIri | None] = dataclasses.field(default_factory=dict)
-    smoothness_details: SmoothnessDetails | None = None
-    class_limits: tuple[float, float] | None = None
-    car_changed: tuple[str, ...] = ()
-
-    @property
-    def road_label(self) -> str:
-        """The key of `road` in `detrended`, `stats`, `fits` and `iris`."""
-        return AVERAGE if len(self.passes) > 1 else self.labels[0]
-
-    @property
-    def road(self) -> Profile:
-        """`average` detrended: the profile of the class, IRI and ride."""
-        return self.detrended[self.road_label]
-
-    @property
-    def fit(self) -> Iso8608Fit | None:
-        """The ISO 8608 fit of `road` (None: too short)."""
-        return self.fits[self.road_label]
-
-    @property
-    def iri(self) -> float | None:
-        """IRI of `road` [m/km] (None: too short)."""
-        return self.iris[self.road_label]
-
-    @property
-    def expected_iri(self) -> ExpectedIri | None:
-        """`expected_iri_of` the fit of `road` (None: no fit)."""
-        return self.expected_iris.get(self.road_label)
-
-    @property
-    def iri_segment_range(self) -> tuple[float, float] | None:
-        """The lowest and highest IRI per interval of `road` [m/km] (None: no intervals)."""
-        values = None if self.iri_segments is None else self.iri_segments.to_numpy()
-        return None if values is None else (float(values.min()), float(values.max()))
-
-    @property
-    def lowest_iri_correlation(self) -> float | None:
-        """The least IRI-filtered cross-correlation of a pair of passes (None: one pass)."""
-        table = self.repeatability
-        known = table is not None and "iri_correlation" in table
-        return float(table["iri_correlation"].min()) if known else None
-
-    @property
-    def iri_condition(self) -> str | None:
-        """The FHWA rating of `iri` (`roadprofile.app.conditions`)."""
-        return None if self.iri is None else iri_condition(self.iri)
-
-    def all_notes(self) -> list[str]:
-        """Every note once, in section order."""
-        seen: dict[str, None] = {}
-        for section in NOTE_SECTIONS:
-            seen.update(dict.fromkeys(self.notes.get(section, ())))
-        return list(seen)
-
-
-def iri_interval(length: float) -> float:
-    """Default IRI reporting interval [m] for a profile `length` [m] long.
-
-    The longest of `IRI_INTERVALS_M` that gives at least `IRI_MIN_INTERVALS` intervals
-    (10 m for a 150 m walking-profiler section, 100 m for a kilometre), and never less
-    than the shortest.
-    """
-    fitting = [d for d in IRI_INTERVALS_M if d * IRI_MIN_INTERVALS <= length]
-    return max(fitting) if fitting else IRI_INTERVALS_M[0]
 
 
 # -- the analysis ----------------------------------------------------------------------------
@@ -278,24 +87,6 @@ def _check_passes(passes: Any) -> tuple[Profile, ...]:
         if not isinstance(item, Profile):
             raise ProfileError(f"passes[{i}]: expected a roadprofile.Profile, got {item!r:.60}")
     return items
-
-
-def _speeds(speeds_kmh: Any) -> tuple[float, ...]:
-    expected = "expected distinct finite speeds > 0 in km/h"
-    try:
-        speeds = tuple(float(v) for v in np.atleast_1d(np.asarray(speeds_kmh, dtype=float)))
-    except (TypeError, ValueError):
-        raise ProfileError(
-            f"speeds_kmh: {expected}, got {speeds_kmh!r}", parameter="speeds_kmh"
-        ) from None
-    if not speeds or not all(math.isfinite(v) and v > 0 for v in speeds):
-        raise ProfileError(f"speeds_kmh: {expected}, got {speeds_kmh!r}", parameter="speeds_kmh")
-    if len(set(speeds)) != len(speeds):
-        raise ProfileError(
-            f"speeds_kmh: {expected}, got repeated speeds in {speeds_kmh!r}",
-            parameter="speeds_kmh",
-        )
-    return tuple(sorted(speeds))  # a sweep reads from slow to fast
 
 
 @one_run_per_road
@@ -407,7 +198,7 @@ def analyze(
             repeatability = rp.repeatability(passes, max_shift=max_shift, aligned=aligned)
         else:
             average = passes[0]
-    repeatable = _repeatable(repeatability, found, notes, track)
+    repeats = repeatable(repeatability, found, notes, track)
 
     with notes.collect("profile"):
         detrend, options, note = chosen(detrend, options, (*passes, average))
@@ -453,12 +244,12 @@ def analyze(
         from vehicle.halfcar import HalfCar
         from vehicle.sweep import Thresholds
 
-        speeds = _speeds(speeds_kmh)
+        speeds = checked_speeds(speeds_kmh)
         car_used = HalfCar() if car is None else car
         limits = Thresholds() if thresholds is None else thresholds
         if detrend == DETREND_NONE:
             notes.add("ride", "the road was not detrended: body displacements follow its grade")
-        table = _sweep(car_used, road, speeds, limits, progress, notes)
+        table = ride_sweep(car_used, road, speeds, limits, progress, notes)
 
     return Analysis(
         title=title or "Road profile report",
@@ -473,7 +264,7 @@ def analyze(
         fits=fits,
         iris=iris,
         repeatability=repeatability,
-        repeatable=repeatable,
+        repeatable=repeats,
         spectrum=spectrum,
         iri_segments=segments,
         iri_segment_length=float(interval),
@@ -495,18 +286,8 @@ def analyze(
         expected_iris=expected,
         smoothness_details=details,
         class_limits=_class_limits(fit),
-        car_changed=_changed(car_used),
+        car_changed=changed_parameters(car_used),
     )
-
-
-def _changed(car: HalfCar | None) -> tuple[str, ...]:
-    """The parameters of `car` that differ from Table 1 (`vehicle.HalfCar()`)."""
-    if car is None:
-        return ()
-    from vehicle.halfcar import HalfCar
-
-    table1 = HalfCar().to_dict()
-    return tuple(k for k, v in car.to_dict().items() if table1.get(k) != v)
 
 
 def _class_limits(fit) -> tuple[float, float] | None:
@@ -542,57 +323,3 @@ def _smoothness(road: Profile, label: str, notes: Notes) -> Smoothness | None:
     from roadprofile.app.smoothness import smoothness
 
     return notes.attempt("smoothness", "smoothness", lambda: smoothness({label: road}))
-
-
-def _repeatable(table: pd.DataFrame | None, found: list, notes: Notes, track) -> bool | None:
-    """Whether every pair reaches `REPEATABILITY_THRESHOLD`; those that do not, warned by track."""
-    if table is None or "iri_correlation" not in table:
-        return None
-    of = f"repeatability of {track}" if track else "repeatability"
-    values = table["iri_correlation"].astype(float)
-    low = table[values < REPEATABILITY_THRESHOLD]
-    for _, row in low.iterrows():
-        found.append(
-            f"{of}: {row['name_i']} / {row['name_j']}: IRI-filtered "
-            f"cross-correlation {row['iri_correlation']:.3f}, below the "
-            f"{REPEATABILITY_THRESHOLD:.2f} AASHTO R 56 asks of repeated runs: the average "
-            "smears what the passes do not share, and its IRI, class and ride understate "
-            "the passes' own"
-        )
-    for _, row in table[values.isna()].iterrows():
-        notes.add(
-            "passes",
-            f"{of}: {row['name_i']} / {row['name_j']}: no IRI-filtered "
-            "cross-correlation (the overlap is too short for the IRI filter): not judged",
-        )
-    return False if not low.empty else None if values.isna().any() else True
-
-
-def _sweep(
-    car: HalfCar,
-    road: Profile,
-    speeds: tuple[float, ...],
-    thresholds: Thresholds,
-    progress: bool | None,
-    notes: Notes,
-) -> pd.DataFrame | None:
-    """`vehicle.sweep` one speed at a time, behind a progress bar; failing speeds noted."""
-    import pandas as pd
-
-    from roadprofile.app.progress import bar
-    from vehicle.sweep import sweep
-
-    rows = []
-    for speed in bar(speeds, "ride sweep", enabled=progress, describe=lambda v: f"{v:g} km/h"):
-        row = notes.attempt(
-            "ride",
-            f"{speed:g} km/h",
-            lambda speed=speed: sweep(car, road, (speed,), thresholds=thresholds),
-        )
-        if row is not None:
-            rows.append(row)
-    if not rows:
-        return None
-    table = pd.concat(rows)
-    table.attrs = dict(rows[0].attrs)
-    return table
