@@ -113,7 +113,11 @@ def analyze(
     Parameters
     ----------
     passes : Profile or sequence of Profile
-        The passes over the section (elevations [m]), in the order given.
+        The passes over the section (elevations [m]), in the order given. Their
+        exclusions (`roadprofile.exclude`), the union of those of every pass, are carried
+        to each detrended pass and the average: the IRI per interval and the smoothness
+        mark the segments and stretches that overlap one, and the IRIs and smoothness
+        overall are over the included length (said in a note of the IRI section).
     sources : sequence of str, optional
         The file of each pass (default: each pass's ``meta["source"]`` or name); the
         labels are made from them (`pass_labels`).
@@ -209,8 +213,15 @@ def analyze(
         }
         if len(passes) > 1:
             detrended[AVERAGE] = detrend_by(average, detrend, options)
+    # detrended over the whole length, then the exclusions of any pass on every profile
+    # (the average too): the statistics that report segments mark them, the overall
+    # values are over the included length (`roadprofile.exclude`)
+    detrended = dict(zip(detrended, rp.exclusions.common(detrended.values()), strict=True))
     road_label = AVERAGE if len(passes) > 1 else labels[0]
     road = detrended[road_label]
+    excluded = rp.exclusions.note(road, road_label)
+    if excluded:
+        notes.add("iri", excluded)
     with notes.collect("statistics"):
         stats = {label: rp.describe(p) for label, p in detrended.items()}
     fits = {

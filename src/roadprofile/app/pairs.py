@@ -34,6 +34,7 @@ def pair_of(left: Analysis, right: Analysis, *, segment_length: float | None = N
     """
     import pandas as pd
 
+    from roadprofile.smoothness.exclusions import mark, shared
     from roadprofile.smoothness.iri import hri_summary, mri_summary
 
     interval = left.iri_segment_length if segment_length is None else segment_length
@@ -46,7 +47,10 @@ def pair_of(left: Analysis, right: Analysis, *, segment_length: float | None = N
         iri={left.track or "left": left.iri, right.track or "right": right.iri},
         mri=float(mri.overall),
         hri=float(hri.overall),
-        segments=pd.DataFrame({"mri_m_per_km": mri.segments, "hri_m_per_km": hri.segments}),
+        segments=mark(
+            pd.DataFrame({"mri_m_per_km": mri.segments, "hri_m_per_km": hri.segments}),
+            shared(a, b)[0],
+        ),
         sweep=_two_track_sweep(left, right),
     )
 

@@ -8,6 +8,7 @@ from __future__ import annotations
 from roadprofile.app import units
 from roadprofile.app.analysis import REPEATABILITY_THRESHOLD, SURVEY_FIELDS, Analysis
 from roadprofile.app.conditions import IRI_BANDS_SOURCE, iri_condition
+from roadprofile.smoothness.exclusions import excluded
 from roadprofile.smoothness.exclusions import note as exclusion_note
 
 __all__ = [
@@ -64,6 +65,7 @@ def analysis_text(analysis: Analysis, source: str) -> str:
             f"IRI of {analysis.road_label}: {analysis.iri:.3f} m/km, "
             f"{iri_condition(analysis.iri)} ({IRI_BANDS_SOURCE})"
         )
+    lines += _excluded_intervals(analysis.iri_segments)
     expected = analysis.expected_iri
     if expected is not None:
         lines.append(
@@ -86,6 +88,15 @@ def analysis_text(analysis: Analysis, source: str) -> str:
     if notes:
         lines += ["", "Notes:", *(f"  - {text}" for text in notes)]
     return "\n".join(lines)
+
+
+def _excluded_intervals(segments) -> list[str]:
+    """The IRI intervals that overlap an exclusion, with its reason (none: no line)."""
+    if segments is None:
+        return []
+    reasons = excluded(segments)
+    hit = [f"{iv.left:g}-{iv.right:g} m ({r})" for iv, r in reasons.items() if r]
+    return [f"IRI intervals overlapping an exclusion: {', '.join(hit)}"] if hit else []
 
 
 def _repeatability_table(analysis: Analysis):

@@ -12,7 +12,7 @@ import pandas as pd
 
 from roadprofile.checks import checked_profile, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
-from roadprofile.smoothness import quartercar
+from roadprofile.smoothness import exclusions, quartercar
 from roadprofile.smoothness.stretches import stretch_table
 from roadprofile.unitsystem import IN_PER_MI_PER_M_PER_KM, check_units, convert
 
@@ -113,6 +113,11 @@ def iri_continuous(
         Named ``iri_m_per_km`` (``iri_in_per_mi``), indexed by ``distance_m``
         (``distance_ft``): the centre of each window, one value per sample spacing, only
         where a full window exists (no values within half a base length of either end).
+        With exclusions (`roadprofile.exclude`), ``attrs["excluded"]`` holds per value the
+        reasons of the exclusions its window ``[x - m dx / 2, x + m dx / 2)`` overlaps
+        (``""``: none; read it as a Series with
+        `roadprofile.smoothness.exclusions.excluded`), and ``attrs["exclusions"]`` the
+        stretches; the values themselves are unchanged, the car running through.
 
     Raises
     ------
@@ -149,9 +154,17 @@ def iri_continuous(
        Index of Roads from Longitudinal Profile Measurements.
     """
     units = check_units(units)
-    centres, values, _ = _continuous(profile, base_length, speed_kmh)
+    centres, values, m = _continuous(profile, base_length, speed_kmh)
     index = pd.Index(centres, name="distance_m")
-    return convert(pd.Series(values, index=index, name="iri_m_per_km"), units)
+    series = pd.Series(values, index=index, name="iri_m_per_km")
+    rows = exclusions.of(profile)
+    if rows:
+        half = 0.5 * m * profile.dx  # the window of a value: the road it averages
+        series.attrs["excluded"] = tuple(
+            exclusions.overlapping(profile, centres - half, centres + half)
+        )
+        series.attrs["exclusions"] = rows
+    return convert(series, units)
 
 
 def continuous_values(
@@ -252,6 +265,9 @@ def localized_roughness(
         ``filled_m`` [m]: how much of the road those values were computed from (the stretch
         widened by half a window each side) is filled dropouts (``meta["gaps"]``, see
         `roadprofile.gaps`). With ``units="us"``: ``_ft`` and ``_in_per_mi``.
+        With exclusions (`roadprofile.exclude`), ``excluded``: the reasons of those each
+        stretch ``[start, end)`` overlaps (``""``: none;
+        `roadprofile.smoothness.exclusions.mark`).
 
     Raises
     ------

@@ -17,6 +17,7 @@ from roadprofile.profile import Profile, ProfileError
 
 __all__ = [
     "Exclusion",
+    "common",
     "exclude",
     "excluded",
     "included",
@@ -161,15 +162,26 @@ def shared(left: Profile, right: Profile) -> tuple[Profile, Profile]:
     ProfileError naming them (as `exclude`). Without exclusions the paths are returned as
     they are.
     """
-    rows_left, rows_right = of(left), of(right)
-    if rows_left == rows_right:
-        return left, right
-    rows = sorted(set(rows_left) | set(rows_right))
+    left, right = common((left, right))
+    return left, right
+
+
+def common(profiles: Iterable[Profile]) -> tuple[Profile, ...]:
+    """Profiles of one road that each carry the exclusions of any (the passes of a section
+    and their average, the two wheel paths of a pair).
+
+    A stretch on several is kept once; stretches that overlap without being the same, or
+    that lie outside one of the profiles, raise a ProfileError naming them (as `exclude`).
+    When all carry the same exclusions (or none) they are returned as they are.
+    """
+    profiles = tuple(profiles)
+    found = [of(p) for p in profiles]
+    if all(rows == found[0] for rows in found):
+        return profiles
+    rows = sorted(set().union(*found))
     bare = {"exclusions": ()}
-    return (
-        exclude(left.derive(step="exclusions of both paths", meta=bare), rows),
-        exclude(right.derive(step="exclusions of both paths", meta=bare), rows),
-    )
+    step = "exclusions shared with the road's other profiles"
+    return tuple(exclude(p.derive(step=step, meta=bare), rows) for p in profiles)
 
 
 def included(profile: Profile, positions) -> np.ndarray:

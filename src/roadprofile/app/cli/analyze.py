@@ -10,7 +10,7 @@ import argparse
 import dataclasses
 import sys
 
-from roadprofile.app.cli import inputs
+from roadprofile.app.cli import exclusions, inputs
 from roadprofile.app.cli.options import DEFAULT_SPEEDS, DETREND_OPTIONS, REPORT_ONLY, STDIO
 from roadprofile.app.cli.output import tell
 from roadprofile.app.cli.status import ExitStatus
@@ -70,13 +70,23 @@ def thresholds(args: argparse.Namespace):
         raise UsageError(f"--warning/--intervention: {message}") from None
 
 
+def _excluded(args: argparse.Namespace, groups: dict, source: str) -> tuple[dict, str]:
+    """The passes of each track with the stretches of ``--exclude`` and ``--exclusions``
+    (`roadprofile.app.cli.exclusions.apply`, as for iri and smoothness), and the source."""
+    out = {}
+    for name, (passes, sources) in groups.items():
+        files = [(src, src, {name: p}) for p, src in zip(passes, sources, strict=True)]
+        out[name] = ([tracks[name] for _, _, tracks in exclusions.apply(args, files)], sources)
+    return out, source
+
+
 @one_run_per_road  # the tracks' analyses and their pair's MRI/HRI share the runs
 def _analysis(args: argparse.Namespace, *, ride: bool):
     """(analyses, source): one analysis per track (of a file's channels), the first the
     left wheel path of a pair, with the pair's MRI and HRI and, for a report, smoothness."""
     from roadprofile.app.analysis import analyze, pair_of
 
-    groups, source = inputs.track_groups(args)
+    groups, source = _excluded(args, *inputs.track_groups(args))
     if args.max_shift is not None and all(len(p) < 2 for p, _ in groups.values()):
         raise UsageError("--max-shift: only used with two or more passes (there is one)")
     options = {}

@@ -83,6 +83,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="also write a self-contained HTML report (default: none)",
     )
     add_report_options(analyze)
+    add_exclusion_options(analyze)
     analyze.set_defaults(handler=analyze_command.run_analyze)
 
     report = subparser(
@@ -102,6 +103,7 @@ def build_parser() -> argparse.ArgumentParser:
         "--json", action="store_true", help="print the analysis as JSON (with the report path)"
     )
     add_report_options(report)
+    add_exclusion_options(report)
     report.set_defaults(handler=analyze_command.run_report)
 
     synth = subparser(

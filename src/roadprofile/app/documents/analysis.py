@@ -9,6 +9,7 @@ from roadprofile.app.analysis import AVERAGE, REPEATABILITY_THRESHOLD, Analysis
 from roadprofile.app.documents.core import (
     condition_object,
     envelope,
+    exclusions_list,
     fit_object,
     input_object,
     pair_object,
@@ -61,7 +62,8 @@ def _pair_json(pair) -> dict | None:
     """The MRI and HRI of two wheel paths (`roadprofile.app.analysis.pair_of`) as JSON."""
     if pair is None:
         return None
-    segments = pair["segments"][["mri_m_per_km", "hri_m_per_km"]]
+    keep = ["mri_m_per_km", "hri_m_per_km", "excluded"]
+    segments = pair["segments"][[k for k in keep if k in pair["segments"]]]
     return pair_object(pair["left"], pair["right"], pair["mri"], pair["hri"], segments)
 
 
@@ -92,7 +94,7 @@ def _analysis_body(analysis: Analysis) -> dict:
             "repeatable": analysis.repeatable,
             "pairs": pairs,
         }
-    return {
+    body = {
         "track": analysis.track,
         "inputs": [
             input_object(label, src, p)
@@ -121,6 +123,10 @@ def _analysis_body(analysis: Analysis) -> dict:
         "ride": ride_object(analysis.car, analysis.sweep),
         "history": list(analysis.road.history),
     }
+    excluded = exclusions_list(analysis.road)
+    if excluded:  # only with exclusions: the documents without are as they were
+        body["exclusions"] = excluded
+    return body
 
 
 def _psd_object(analysis: Analysis) -> dict | None:
@@ -156,6 +162,8 @@ def _smoothness_object(analysis: Analysis) -> dict | None:
             "distance_m": trace.index.to_numpy().tolist(),
             "iri_m_per_km": trace.to_numpy().tolist(),
         }
+        if "excluded" in trace.attrs:  # per window, the exclusions it overlaps
+            body["continuous_iri"]["excluded"] = list(trace.attrs["excluded"])
     return body
 
 

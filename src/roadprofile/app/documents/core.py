@@ -199,18 +199,20 @@ def condition_object(iri_m_per_km: float | None) -> dict | None:
 
 def segments_list(series, profile) -> list[dict]:
     """IRI per interval (a Series indexed by intervals) as rows, with the fraction of each
-    interval resting on filled dropouts of the `profile` they are of."""
+    interval resting on filled dropouts of the `profile` they are of and, when it has
+    exclusions, the reasons of those each interval overlaps (``excluded``)."""
     if series is None:
         return []
     import pandas as pd
 
     from roadprofile.gaps import filled_fraction
+    from roadprofile.smoothness.exclusions import mark
 
     frame = pd.DataFrame(
         {"iri_m_per_km": series, "filled_fraction": filled_fraction(profile, series.index)},
         index=series.index,
     )
-    return interval_rows(frame, "si")
+    return interval_rows(mark(frame, profile), "si")
 
 
 def exclusions_list(profile, system: str = "si") -> list[dict]:

@@ -107,6 +107,19 @@ def data_table(headers: Sequence[str], rows: Sequence[Row], css: str = "data") -
     return {"headers": list(headers), "rows": rows, "css": css, "fold": len(rows) > FOLD_ROWS}
 
 
+def marked(table: dict, reasons: Any) -> dict:
+    """A `data_table` with a last column ``excluded``: the reasons of the exclusions
+    (`roadprofile.exclude`) each row overlaps, in row order; as it is if none does."""
+    reasons = ["" if r is None else str(r) for r in reasons]
+    if not any(reasons):
+        return table
+    rows = [
+        row._replace(cells=[*row.cells, text_cell("excluded", r, css="excluded" if r else "")])
+        for row, r in zip(table["rows"], reasons, strict=True)
+    ]
+    return {**table, "headers": [*table["headers"], "excluded"], "rows": rows}
+
+
 def counted(number: int, one: str, many: str) -> str:
     return f"{number} {one if number == 1 else many}"
 

@@ -154,6 +154,15 @@ def _legend_room(fig, pad_in: float = 0.1) -> None:
     fig.subplots_adjust(right=1.0 - right_in / width)
 
 
+def _excluded_spans(ax, profile) -> None:
+    """One grey span per exclusion of `profile` (`roadprofile.exclude`), labelled once."""
+    from roadprofile.smoothness.exclusions import of
+
+    for i, (start, end, _) in enumerate(of(profile)):
+        label = "excluded" if i == 0 else None
+        ax.axvspan(start, end, color="0.55", alpha=0.25, linewidth=0, label=label, zorder=0)
+
+
 def passes_figure(analysis) -> dict:
     import roadprofile as rp
 
@@ -164,6 +173,7 @@ def passes_figure(analysis) -> dict:
             rp.plot.passes(analysis.aligned, ax, average=analysis.average)
         else:
             rp.plot.profile(analysis.passes[0], ax)
+        _excluded_spans(ax, analysis.road)
 
     margins = _LEGEND_ABOVE if analysis.aligned else _PLAIN._replace(left=0.77, top=0.042)
     return _figure(draw, (9.0, 3.6), "the passes overlaid", margins)
@@ -176,6 +186,7 @@ def road_figure(analysis) -> dict:
         ax = fig.subplots()
         rp.plot.profile(analysis.road, ax, color="#08519c")
         ax.axhline(0.0, color="0.4", linewidth=0.6)
+        _excluded_spans(ax, analysis.road)
         _title(ax, f"{analysis.road.name or 'profile'}, {detrend_text(analysis)}")
 
     return _figure(draw, (9.0, 3.2), "the detrended average profile", _PLAIN._replace(left=0.77))
@@ -210,6 +221,7 @@ def iri_figure(analysis) -> dict:
     def draw(fig):
         ax = fig.subplots()
         rp.plot.iri(analysis.iri_segments, ax, overall=analysis.iri)
+        _excluded_spans(ax, analysis.road)
         _title(ax, f"IRI per {analysis.iri_segment_length:g} m interval")
 
     return _figure(draw, (9.0, 3.4), "IRI per interval, bar chart")
@@ -266,6 +278,7 @@ def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
         for i, (start, end) in enumerate(spans):
             label = "localized roughness" if i == 0 else None
             ax.axvspan(start, end, color="#fdae6b", alpha=0.45, linewidth=0, label=label)
+        _excluded_spans(ax, analysis.road)
         decimation.plot(
             ax,
             continuous.index.to_numpy(dtype=float),

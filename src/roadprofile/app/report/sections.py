@@ -25,6 +25,7 @@ from roadprofile.app.report.cells import (
     in_per_mi,
     iri_bands,
     iri_text,
+    marked,
     metric_name,
     number_cell,
     per_track,
@@ -34,6 +35,7 @@ from roadprofile.app.report.cells import (
     text_cell,
     verdict_words,
 )
+from roadprofile.smoothness.exclusions import excluded
 
 
 def summary_section(analysis) -> dict:
@@ -319,9 +321,12 @@ def iri_section(analysis) -> dict | None:
                 text_cell("condition", rating, css="condition " + rating),
             ]
             rows.append(Row(f"{interval.left:g}", cells))
-        section["table"] = data_table(
-            ["from [m]", "to [m]", "IRI [m/km]", "IRI [in/mi]", "FHWA condition"],
-            rows,
-            css="data narrow",
+        section["table"] = marked(
+            data_table(
+                ["from [m]", "to [m]", "IRI [m/km]", "IRI [in/mi]", "FHWA condition"],
+                rows,
+                css="data narrow",
+            ),
+            excluded(analysis.iri_segments),
         )
     return section

@@ -15,6 +15,7 @@ from roadprofile.app.report.cells import (
     in_per_mi,
     inches,
     iri_cells,
+    marked,
     number_cell,
     pi_in_per_mi,
     smoothness_track,
@@ -22,6 +23,7 @@ from roadprofile.app.report.cells import (
     track_text,
 )
 from roadprofile.smoothness import continuous
+from roadprofile.smoothness.exclusions import excluded
 
 
 def smoothness_section(analysis) -> dict:
@@ -102,25 +104,36 @@ def smoothness_section(analysis) -> dict:
         path=track_text(analysis.track) or track.channel,
         overall=overall,
         segment_length=f"{settings['segment_length_m']:g}",
-        segments=data_table(
-            [*from_to, *iri_headers, "Ride Number [–]", "filled [%]"], segments, css="data narrow"
+        segments=marked(
+            data_table(
+                [*from_to, *iri_headers, "Ride Number [–]", "filled [%]"],
+                segments,
+                css="data narrow",
+            ),
+            excluded(track.segments),
         ),
-        pi_segments=data_table(
-            [*from_to, "PI [mm/km]", "PI [in/mi]", "scallops", *covered_from_to, "filled [m]"],
-            pi_rows,
-            css="data narrow",
+        pi_segments=marked(
+            data_table(
+                [*from_to, "PI [mm/km]", "PI [in/mi]", "scallops", *covered_from_to, "filled [m]"],
+                pi_rows,
+                css="data narrow",
+            ),
+            excluded(pi.segments),
         ),
         band=f"{settings['blanking_band_m'] * 1e3:g}",
         band_in=f"{inches(settings['blanking_band_m']):.2g}",
         bump_count=len(bumps),
-        bumps=_stretch_table(["height [mm]", "height [in]", "at [m]"], bumps),
+        bumps=marked(
+            _stretch_table(["height [mm]", "height [in]", "at [m]"], bumps), excluded(pi.bumps)
+        ),
         threshold=str(settings["threshold"]),
         threshold_m_per_km=f"{limit:.2f}",
         base_length=f"{base:g}",
         base_length_ft=f"{feet(base):.0f}",
         stretch_count=len(stretches),
-        stretches=_stretch_table(
-            ["peak IRI [m/km]", "peak IRI [in/mi]", "peak at [m]"], stretches
+        stretches=marked(
+            _stretch_table(["peak IRI [m/km]", "peak IRI [in/mi]", "peak at [m]"], stretches),
+            excluded(track.localized),
         ),
         figure=figures.continuous_figure(analysis, details.continuous_iri, limit, track.localized),
     )
@@ -186,10 +199,13 @@ def paths_section(analysis) -> dict:
         shown=track_text(analysis.track),
         paths=data_table(["wheel path", *headers], paths, css="data narrow"),
         overall=data_table(["index", *headers], overall, css="data narrow"),
-        segments=data_table(
-            ["from [m]", "to [m]", *(f"MRI {u}" for u in units), *(f"HRI {u}" for u in units)],
-            rows,
-            css="data narrow",
+        segments=marked(
+            data_table(
+                ["from [m]", "to [m]", *(f"MRI {u}" for u in units), *(f"HRI {u}" for u in units)],
+                rows,
+                css="data narrow",
+            ),
+            excluded(pair.segments),
         ),
         interval=f"{pair.segments.index[0].length:g}" if len(pair.segments) else "–",
     )
