@@ -348,3 +348,49 @@ def test_bad_units_and_not_a_profile_are_refused():
         rp.iri_continuous(np.zeros(1000))
     with pytest.raises(rp.ProfileError, match="11 m"):
         rp.iri_continuous(rp.Profile(np.zeros(20), 0.25), base_length=2.0)
+
+
+# -- exclusions (issue 20 part 1): marked per window and per stretch, values unchanged --------
+def test_each_window_that_overlaps_an_exclusion_is_marked_and_the_values_are_unchanged():
+    from roadprofile.smoothness.exclusions import excluded
+
+    road = brownian_road(length=200.0, dx=0.25, seed=4)
+    left_out = rp.exclude(road, [(50.0, 60.0, "bridge"), (120.0, 121.0, "")])
+    plain = rp.iri_continuous(road)
+    trace = rp.iri_continuous(left_out)
+    # the car runs through: the same numbers; the marks are beside them
+    pd.testing.assert_series_equal(trace, plain, check_exact=True)
+    assert "excluded" not in plain.attrs
+    m = int(np.floor(7.62 / 0.25 + 0.5))  # 30 samples: the window spans 7.5 m
+    x = trace.index.to_numpy()
+    lo, hi = x - 0.5 * m * 0.25, x + 0.5 * m * 0.25
+    bridge = (lo < 60.0) & (hi > 50.0)
+    rail = (lo < 121.0) & (hi > 120.0)
+    expected = np.where(bridge, "bridge", np.where(rail, "excluded", ""))
+    marks = excluded(trace)
+    assert list(marks) == list(expected)
+    # the first and last windows marked reach one sample into the stretch (the centres lie
+    # on the sample grid; a window that only touches it is not marked)
+    hit = x[bridge]
+    assert hit.min() == pytest.approx(50.0 - 3.75 + 0.25)
+    assert hit.max() == pytest.approx(60.0 + 3.75 - 0.25)
+    assert trace.attrs["exclusions"] == ((50.0, 60.0, "bridge"), (120.0, 121.0, ""))
+    us = rp.iri_continuous(left_out, units="us")
+    assert us.attrs["excluded"] == trace.attrs["excluded"]
+
+
+def test_localized_roughness_marks_the_stretches_in_an_exclusion_with_its_reason():
+    flat = bumped(length=200.0, at=60.0, height=0.01)
+    z = flat.elevation + bumped(length=200.0, at=140.0, height=0.01).elevation
+    road = rp.exclude(rp.Profile(z, 0.25), [(55.0, 70.0, "bridge")])
+    table = rp.localized_roughness(road, threshold="3 m/km")
+    assert len(table) == 2
+    # the stretch of the first bump lies in the bridge, the second's in none
+    assert list(table["excluded"]) == ["bridge", ""]
+    overlaps = (table["start_m"] < 70.0) & (table["end_m"] > 55.0)
+    assert list(overlaps) == [True, False]
+    us = rp.localized_roughness(road, threshold="3 m/km", units="us")
+    assert list(us["excluded"]) == ["bridge", ""]
+    bare = rp.localized_roughness(rp.Profile(z, 0.25), threshold="3 m/km")
+    assert "excluded" not in bare
+    pd.testing.assert_frame_equal(table.drop(columns="excluded"), bare)
