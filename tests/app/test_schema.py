@@ -72,6 +72,17 @@ def commands(folder, path):
         "smoothness exclusions us": [
             "smoothness", "--units", "us", "--exclude", "500-600:bridge", "--json",
         ],
+        "analyze exclusions": [
+            "analyze", str(path), "--exclude", "120-150:bridge", "--json",
+        ],
+        "report exclusions": [
+            "report", str(path), "-o", str(folder / "x.html"), "--speeds", "60",
+            "--exclude", "120-150:bridge", "--exclude", "200-201:rail", "--json",
+        ],
+        "analyze two tracks exclusions": [
+            "analyze", str(rp.datasets.two_track_path()), "--missing", "-9999", "--gaps",
+            "interpolate", "--exclude", "100-150:bridge", "--json",
+        ],
         "grind": ["grind", str(path), "--threshold", "12 m/km", "--json"],
         "grind us": [
             "grind", str(path), "--threshold", "760 in/mi", "--units", "us", "-o",
