@@ -485,6 +485,22 @@ def survey_text(document: dict) -> str:
         f"{document['n_files']} files: {document['n_ok']} ok, {document['n_failed']} failed; "
         f"{document[f'length_{road}']:.3f} {road} in {document['n_segments']} segments of "
         f"{document[f'segment_length_{at}']:g} {at}",
+    ]
+    iri_value = document.get(f"iri_{iri}")
+    excluded_length = document.get(f"excluded_length_{road}") or 0.0
+    if iri_value is not None:
+        over = (
+            f" over the included {document[f'length_{road}'] - excluded_length:.3f} {road} "
+            f"({excluded_length:.3f} {road} in {document['n_excluded']} segments overlapping "
+            "an exclusion left out)"
+            if excluded_length > 0
+            else ""
+        )
+        lines.append(
+            f"IRI {iri_value:.3f} {units.unit_text('iri_' + iri)} (length-weighted, of the "
+            f"first track){over}"
+        )
+    lines += [
         f"{road} per ISO 8608 class (of the first track; windows of "
         f"{document[f'class_window_{at}']:g} {at}): "
         + (", ".join(

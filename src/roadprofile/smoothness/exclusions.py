@@ -17,6 +17,7 @@ from roadprofile.profile import Profile, ProfileError
 
 __all__ = [
     "Exclusion",
+    "checked",
     "exclude",
     "excluded",
     "included",
@@ -88,7 +89,24 @@ def exclude(profile: Profile, stretches: Iterable) -> Profile:
        railroad crossings) excluded from the pay segments while the filters run through.
     """
     profile = checked_profile(profile)
-    rows = [*of(profile), *(_stretch(item, profile) for item in _items(stretches))]
+    rows = _sorted([*of(profile), *(_stretch(item, profile) for item in _items(stretches))])
+    return profile.derive(
+        step="excluded " + ", ".join(_name(row) for row in rows) if rows else "excluded none",
+        meta={"exclusions": tuple(rows)},
+    )
+
+
+def checked(stretches: Iterable) -> tuple[Exclusion, ...]:
+    """The stretches checked as `exclude` checks them, before any profile is at hand.
+
+    Each must be a (start, end, reason) with finite numbers [m] and the end after the
+    start, and no two may overlap; whether they lie inside a profile is `exclude`'s to
+    say. Returns them sorted by start; raises the ProfileError `exclude` would.
+    """
+    return tuple(_sorted([_stretch(item) for item in _items(stretches)]))
+
+
+def _sorted(rows: list) -> list:
     rows.sort(key=lambda row: (row[0], row[1]))
     for before, after in zip(rows, rows[1:], strict=False):
         if after[0] < before[1]:
@@ -96,10 +114,7 @@ def exclude(profile: Profile, stretches: Iterable) -> Profile:
                 f"stretches: {_name(after)} overlaps {_name(before)}",
                 parameter="stretches",
             )
-    return profile.derive(
-        step="excluded " + ", ".join(_name(row) for row in rows) if rows else "excluded none",
-        meta={"exclusions": tuple(rows)},
-    )
+    return rows
 
 
 def _items(stretches) -> list:
@@ -116,8 +131,8 @@ def _name(row) -> str:
     return f"{start:g} to {end:g} m ({reason})" if reason else f"{start:g} to {end:g} m"
 
 
-def _stretch(item, profile: Profile) -> Exclusion:
-    """One (start, end, reason), checked against `profile`."""
+def _stretch(item, profile: Profile | None = None) -> Exclusion:
+    """One (start, end, reason), checked (against `profile`, if given)."""
     try:
         start, end, reason = item
     except (TypeError, ValueError):
@@ -140,7 +155,9 @@ def _stretch(item, profile: Profile) -> Exclusion:
         raise ProfileError(
             f"stretches: {_name(row)}: the end must be after the start", parameter="stretches"
         )
-    if start < profile.start - _SLACK_M or end > profile.end + _SLACK_M:
+    if profile is not None and (
+        start < profile.start - _SLACK_M or end > profile.end + _SLACK_M
+    ):
         raise ProfileError(
             f"stretches: {_name(row)} is outside the profile "
             f"({profile.start:g} to {profile.end:g} m)",

@@ -15,24 +15,41 @@ from roadprofile.survey.table import LABELS
 __all__ = ["MANIFEST_COLUMNS", "jobs"]
 
 #: Columns a manifest CSV may have; ``path`` is required.
-MANIFEST_COLUMNS = ("path", "section", "lane", "direction", "start_m", "channel", "channels")
+MANIFEST_COLUMNS = (
+    "path",
+    "section",
+    "lane",
+    "direction",
+    "start_m",
+    "channel",
+    "channels",
+    "exclusions",
+    "exclusions_file",
+)
 
 
-def jobs(sources, *, allow_outside: bool = False) -> list[dict]:
-    """{"path", "source", labels, "start_m", "channels"} of every file, in order.
+def jobs(sources, *, allow_outside: bool = False, units: str = "si") -> list[dict]:
+    """{"path", "source", labels, "start_m", "channels", "exclusions"} of every file, in
+    order.
 
     `sources` as `roadprofile.survey` takes them (a directory, a glob, a file, a manifest
     CSV or a list of these); a `ProfileError` for one that names no file. A manifest line
     that is not to be read has an ``"error"`` too (its error row): a path outside the
     manifest's folder (unless `allow_outside`), a line repeating an earlier one, a missing
-    file, a bad ``start_m``. A file a later source names again is surveyed once (`_once`).
+    file, a bad ``start_m``, ``exclusions`` or ``exclusions_file``. A file a later source
+    names again is surveyed once (`_once`).
+
+    ``"exclusions"`` are the (start [m], end [m], reason) of a manifest line's
+    ``exclusions`` and ``exclusions_file`` (`_exclusions`; a bare number in the unit
+    system `units`), in the file's own distances, or None; ``"exclusions_from"`` names the
+    line, for the error row of a stretch the file's profile refuses.
     """
     items = [sources] if isinstance(sources, (str, os.PathLike)) else list(sources)
     if not items:
         raise ProfileError("sources: no files given", parameter="sources")
     found = []
     for item in items:
-        found += _expand(item, allow_outside)
+        found += _expand(item, allow_outside, units)
     return _once(found)
 
 
@@ -74,10 +91,12 @@ def _job(path, source=None, **fields) -> dict:
         **{name: fields.get(name) for name in LABELS},
         "start_m": fields.get("start_m"),
         "channels": fields.get("channels"),
+        "exclusions": fields.get("exclusions"),
+        "exclusions_from": fields.get("exclusions_from"),
     }
 
 
-def _expand(item, allow_outside: bool) -> list[dict]:
+def _expand(item, allow_outside: bool, units: str) -> list[dict]:
     from roadprofile.io.opening import GLOB_CHARACTERS, scan
 
     text = os.fspath(item)
@@ -90,7 +109,7 @@ def _expand(item, allow_outside: bool) -> list[dict]:
     if not path.is_file():  # a FIFO, a dangling link: an error row, never opened here
         return [_job(path, text)]
     if _is_manifest(path):
-        return _manifest(path, allow_outside)
+        return _manifest(path, allow_outside, units)
     return [_job(path, text)]
 
 
@@ -112,7 +131,7 @@ def _is_manifest(path: Path) -> bool:
     return "manifest" in path.stem.lower() or bool(set(_header(path)) & set(MANIFEST_COLUMNS))
 
 
-def _manifest(path: Path, allow_outside: bool) -> list[dict]:
+def _manifest(path: Path, allow_outside: bool, units: str) -> list[dict]:
     import pandas as pd
 
     try:
@@ -135,7 +154,7 @@ def _manifest(path: Path, allow_outside: bool) -> list[dict]:
     folder = os.path.realpath(path.parent)
     first: dict[tuple, int] = {}  # the line of each (file, channels, labels) already listed
     for line, row in enumerate(table.to_dict("records"), start=2):
-        job = _manifest_job(path, line, row, None if allow_outside else folder)
+        job = _manifest_job(path, line, row, None if allow_outside else folder, units)
         if "error" not in job:
             key = _key(job)
             if key in first:
@@ -169,7 +188,9 @@ def _outside(file: Path, folder: str) -> bool:
         return True
 
 
-def _manifest_job(manifest: Path, line: int, row: dict, folder: str | None) -> dict:
+def _manifest_job(
+    manifest: Path, line: int, row: dict, folder: str | None, units: str = "si"
+) -> dict:
     """The job of one line; `folder`: the real folder its file must lie in (None: any)."""
     where = f"{manifest}: line {line}"
     name = row["path"].strip()
@@ -198,4 +219,56 @@ def _manifest_job(manifest: Path, line: int, row: dict, folder: str | None) -> d
         }
     chosen = " ; ".join(row.get(k, "") for k in ("channel", "channels") if row.get(k))
     channels = tuple(c.strip() for c in chosen.split(";") if c.strip()) or None
-    return _job(file, name, start_m=start_m, channels=channels, **labels)
+    try:
+        stretches = _exclusions(manifest, row, folder, units)
+    except ProfileError as exc:
+        return {**_job(file, name, **labels), "error": f"{where}: {exc}"}
+    return _job(
+        file,
+        name,
+        start_m=start_m,
+        channels=channels,
+        exclusions=stretches,
+        exclusions_from=where if stretches else None,
+        **labels,
+    )
+
+
+def _exclusions(manifest: Path, row: dict, folder: str | None, units: str) -> tuple | None:
+    """The stretches [m] of a manifest line's ``exclusions`` (``1200-1350:bridge; ...``)
+    and ``exclusions_file`` (a sidecar CSV beside the manifest), checked as
+    `roadprofile.exclude` checks them without a profile (order, overlap); None for none.
+
+    Both are read by the parser of ``--exclude`` and ``--exclusions``
+    (`roadprofile.smoothness.exclusion_text`).
+    """
+    from roadprofile.smoothness.exclusion_text import parse_list, read_sidecar
+    from roadprofile.smoothness.exclusions import checked
+
+    found = parse_list(row.get("exclusions", ""), units, parameter="exclusions")
+    name = row.get("exclusions_file", "").strip()
+    if name:
+        sidecar = Path(name) if Path(name).is_absolute() else manifest.parent / name
+        if folder is not None and _outside(sidecar, folder):
+            raise ProfileError(
+                f"exclusions_file: {clip(name)!r} lies outside the manifest's folder "
+                f"{folder}; not read (--allow-outside, allow_outside=True, reads it)",
+                parameter="exclusions_file",
+            )
+        try:
+            rows = read_sidecar(str(sidecar), units, parameter="exclusions_file")
+        except (OSError, UnicodeDecodeError) as exc:
+            reason = exc.strerror if isinstance(exc, OSError) and exc.strerror else exc
+            raise ProfileError(
+                f"exclusions_file: cannot read {sidecar}: {reason}",
+                parameter="exclusions_file",
+            ) from None
+        found += [(start, end, reason) for start, end, reason, _ in rows]
+    if not found:
+        return None
+    try:
+        return checked(found)
+    except ProfileError as exc:
+        raise ProfileError(
+            "exclusions: " + str(exc).removeprefix("stretches: "), parameter="exclusions"
+        ) from None

@@ -15,6 +15,7 @@ from typing import Any
 
 from roadprofile.checks import positive
 from roadprofile.io.atomic import check_folder
+from roadprofile.profile import ProfileError
 from roadprofile.survey.executors import Completed, check_workers
 from roadprofile.survey.manifests import jobs as expand_sources
 from roadprofile.survey.table import LABELS, frame, part_path, read_part, with_units, write_part
@@ -35,6 +36,7 @@ def survey(
     parts: str | os.PathLike | None = None,
     units: str = "si",
     allow_outside: bool = False,
+    exclusions=None,
 ):
     """IRI, MRI, HRI, Ride Number, filled length and ISO 8608 class per segment of many files.
 
@@ -49,7 +51,15 @@ def survey(
         ``;``); relative paths are relative to the manifest's folder, and every path,
         links followed, must lie under that folder (see `allow_outside`). A line naming
         the same file (by device and inode), channels and labels as an earlier line is an
-        error row naming both lines: the file is surveyed once, on the first.
+        error row naming both lines: the file is surveyed once, on the first. A manifest's
+        ``exclusions`` column (``1200-1350:bridge; 1800-1900:rail``, the syntax of
+        ``--exclude``) and ``exclusions_file`` column (a sidecar CSV of start, end,
+        reason, the form of ``--exclusions``, relative to the manifest's folder) leave
+        stretches of that file out (`roadprofile.exclude`), in the file's own distances
+        (before ``start_m``); a bare number is in metres, or in feet with `units` "us". A
+        stretch that does not parse, ends before it starts or overlaps another is an
+        error row naming the line and the stretch, and so is one outside the profile
+        (found when the file is read); the other lines are surveyed.
     segment_length : float, optional
         Reporting segment [m]: the segments of `roadprofile.segments.lay`, from each
         profile's start, the same as `roadprofile.iri`'s. Default: the segment of `units`,
@@ -86,7 +96,12 @@ def survey(
         Read a manifest's paths that lie outside its folder (``../../x``, ``/data/x``, a
         link out of it). False: such a line is an error row naming it, and the file is
         not read (a manifest from elsewhere cannot make the survey read the machine's
-        files, nor quote them in its table).
+        files, nor quote them in its table). The same holds for ``exclusions_file``.
+    exclusions : sequence of (start, end, reason), optional
+        Stretches [m] left out of every file surveyed (`roadprofile.exclude`), in each
+        file's own distances, with those of its manifest line. Checked at once (a
+        ProfileError naming the stretch); a stretch outside a file's profile, or
+        overlapping one of its manifest line, is that file's error row.
 
     Returns
     -------
@@ -97,6 +112,8 @@ def survey(
         file whose two tracks are named LEFT and RIGHT (NaN otherwise). ``filled_m`` is
         the length of the segment resting on filled dropouts (`roadprofile.gaps`). A
         file that failed has one row with ``source``, its labels and ``error``.
+        ``excluded`` is the reason of the exclusions a segment overlaps (the rule of
+        `roadprofile.exclusions.mark`, its reasons joined by "; "), None for the others.
 
     Raises
     ------
@@ -115,7 +132,11 @@ def survey(
     units = check_units(units)
     if segment_length is None:
         segment_length = default_segment_length(units)
-    jobs = expand_sources(sources, allow_outside=allow_outside)
+    everywhere = _everywhere(exclusions)
+    jobs = expand_sources(sources, allow_outside=allow_outside, units=units)
+    for job in jobs:
+        if everywhere:
+            job["exclusions"] = (*(job.get("exclusions") or ()), *everywhere)
     common = {
         "segment_length": positive(segment_length, "segment_length", "length in metres"),
         "class_window": positive(class_window, "class_window", "length in metres"),
@@ -143,3 +164,17 @@ def survey(
         if folder is not None and not any(row.get("error") for row in rows):
             write_part(part_path(folder, *tasks[i]), rows)
     return with_units(frame([row for rows in results for row in rows or ()]), units)
+
+
+def _everywhere(exclusions) -> tuple:
+    """The stretches [m] `survey` leaves out of every file, checked (`exclusions.checked`)."""
+    if exclusions is None:
+        return ()
+    from roadprofile.smoothness.exclusions import checked
+
+    try:
+        return checked(exclusions)
+    except ProfileError as exc:
+        raise ProfileError(
+            "exclusions: " + str(exc).removeprefix("stretches: "), parameter="exclusions"
+        ) from None

@@ -54,10 +54,20 @@ COLUMNS = (
     "gd_n0_m3",
     "w",
     "iso8608_class",
+    "excluded",
     "error",
 )
 #: Columns of text (None where there is no value); the others are float64 (NaN).
-TEXT_COLUMNS = ("source", "section", "lane", "direction", "track", "iso8608_class", "error")
+TEXT_COLUMNS = (
+    "source",
+    "section",
+    "lane",
+    "direction",
+    "track",
+    "iso8608_class",
+    "excluded",
+    "error",
+)
 #: The label columns a source may give (a manifest's): section, lane and direction.
 LABELS = ("section", "lane", "direction")
 #: The columns `with_units` adds in US customary units, after `COLUMNS`: (US, SI, factor).

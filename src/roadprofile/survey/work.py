@@ -44,7 +44,9 @@ def survey_file(path: str, options: Mapping[str, Any]) -> list[dict]:
         ``segment_length`` [m], ``class_window`` [m], ``read_options`` (keywords of
         `read_channels`), and for this file ``source`` (its name in the table), ``start_m``
         (chainage added to the distances [m]), ``channels`` (the channels to survey, or None
-        for all), ``section``, ``lane``, ``direction``.
+        for all), ``section``, ``lane``, ``direction``, ``exclusions`` (the (start, end,
+        reason) [m] left out of every track, in the file's distances, or None) and
+        ``exclusions_from`` (where they were given, named by an error).
 
     Returns
     -------
@@ -112,6 +114,7 @@ def _rows(path: str, options: Mapping[str, Any], labels: dict) -> list[dict]:
     # a FIFO, a device, a dangling link: an error row, never opened (a FIFO may block)
     tracks = rp.read_channels(regular_file(path), **dict(options.get("read_options") or {}))
     tracks = _chosen(path, tracks, options.get("channels"))
+    tracks = _excluded(tracks, options.get("exclusions"), options.get("exclusions_from"))
     rows = segment_rows(
         tracks,
         segment_length=float(options["segment_length"]),
@@ -154,9 +157,12 @@ def segment_rows(
     list of dict
         Keyed by `roadprofile.survey.table.COLUMNS` (without the labels not given): IRI,
         Ride Number, MRI and HRI (when the tracks are LEFT and RIGHT, else absent),
-        filled length and the ISO 8608 fit of the segment's class window.
+        filled length, the ISO 8608 fit of the segment's class window and ``excluded``:
+        the reasons of the exclusions of the track (`roadprofile.exclude`) the segment
+        overlaps, as `roadprofile.exclusions.mark` marks the per-segment IRI, or None.
     """
     import roadprofile as rp
+    from roadprofile.smoothness.exclusions import excluded, of
 
     labels = dict(labels or {})
     length = float(segment_length)
@@ -173,6 +179,12 @@ def segment_rows(
             **{key: _aligned(series, index) for key, series in pair.items()},
             "filled_m": _filled(profile, left, right),
         }
+        # the library's marks of its per-segment IRI (`roadprofile.exclusions.mark`)
+        marks = (
+            [reason or None for reason in excluded(iri).tolist()]
+            if of(profile)
+            else [None] * len(iri)
+        )
         windows = _class_windows(profile, float(class_window))
         which = _window_of(profile, 0.5 * (left + right), float(class_window)).tolist()
         starts, ends = (left + chainage).tolist(), (right + chainage).tolist()
@@ -189,6 +201,7 @@ def segment_rows(
                     "gd_n0_m3": gd_n0,
                     "w": w,
                     "iso8608_class": road_class,
+                    "excluded": marks[i],
                     "error": None,
                 }
             )
@@ -211,6 +224,26 @@ def _aligned(series, index) -> np.ndarray:
     ):
         return series.to_numpy(dtype=float)
     return series.reindex(index).to_numpy(dtype=float)
+
+
+def _excluded(tracks: dict[str, Profile], stretches, where) -> dict[str, Profile]:
+    """Every track with `stretches` left out (`roadprofile.exclude`); as they are without.
+
+    A stretch the profile refuses (outside it, overlapping another) is a ProfileError
+    naming `where` (the manifest line) and the stretch: the file's error row.
+    """
+    if not stretches:
+        return tracks
+    from roadprofile.smoothness.exclusions import exclude
+
+    found = {}
+    for name, profile in tracks.items():
+        try:
+            found[name] = exclude(profile, stretches)
+        except ProfileError as exc:
+            text = "exclusions: " + str(exc).removeprefix("stretches: ")
+            raise ProfileError(f"{where}: {text}" if where else text) from None
+    return found
 
 
 def _chosen(path: str, tracks: dict[str, Profile], channels) -> dict[str, Profile]:

@@ -15,7 +15,7 @@ import dataclasses
 from roadprofile.profile import ProfileError
 from roadprofile.smoothness.exclusion_text import metres, read_sidecar, split_stretch
 
-__all__ = ["STRETCH", "Stretch", "apply", "read_sidecar", "stretches"]
+__all__ = ["STRETCH", "Stretch", "apply", "every_file", "read_sidecar", "stretches"]
 
 
 @dataclasses.dataclass(frozen=True)
@@ -89,3 +89,28 @@ def apply(args: argparse.Namespace, files):
                 raise ProfileError(f"{option}: {label}: {text}", parameter=option) from None
         out.append((label, source, excluded))
     return out
+
+
+
+def every_file(args: argparse.Namespace) -> list[tuple[float, float, str]] | None:
+    """The stretches [m] of ``--exclude`` and ``--exclusions`` for ``survey``, which leaves
+    them out of every file it surveys (`roadprofile.survey`'s ``exclusions``); None
+    without any.
+
+    Raises
+    ------
+    ProfileError
+        Naming the option and the stretch, for stretches that overlap or end before they
+        start (`roadprofile.exclusions.checked`), before any file is read.
+    """
+    from roadprofile.smoothness.exclusions import checked
+
+    found = stretches(args)
+    if not found:
+        return None
+    option = "exclusions" if not getattr(args, "exclude", None) else "exclude"
+    try:
+        return list(checked([(start, end, reason) for start, end, reason, _ in found]))
+    except ProfileError as exc:
+        text = str(exc).removeprefix("stretches: ")
+        raise ProfileError(f"{option}: {text}", parameter=option) from None

@@ -393,7 +393,8 @@ def build_parser() -> argparse.ArgumentParser:
         nargs="+",
         metavar="SOURCE",
         help="profile files, directories (recursively), globs or manifest CSVs (a 'path' "
-        "column; optional section, lane, direction, start_m, channel)",
+        "column; optional section, lane, direction, start_m, channel, exclusions "
+        "('1200-1350:bridge; 1800-1900:rail'), exclusions_file (a CSV as --exclusions))",
     )
     survey.add_argument(
         "-o", "--output", required=True, metavar="FILE",
@@ -423,6 +424,7 @@ def build_parser() -> argparse.ArgumentParser:
     survey.add_argument("--allow-outside", action="store_true", help="read manifest paths "
                         "outside the manifest's folder (default: such a line is an error row)")
     add_read_options(survey)
+    add_exclusion_options(survey)  # for every file, with its manifest line's
     survey.add_argument("--json", action="store_true", help="print the summary as JSON")
     survey.set_defaults(handler=survey_command.run)
     faulting_command.add_parser(sub)

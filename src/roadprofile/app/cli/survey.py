@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from roadprofile.app.cli import inputs
+from roadprofile.app.cli import exclusions, inputs
 from roadprofile.app.cli.options import STDIO
 from roadprofile.app.cli.status import ExitStatus
 from roadprofile.app.cli.wording import UsageError
@@ -87,6 +87,7 @@ def run(args: argparse.Namespace) -> ExitStatus:
     if args.output == STDIO and args.json:
         raise UsageError("--json: stdout carries the table with -o -; leave --json out")
     read_options = _read_options(args)
+    left_out = exclusions.every_file(args)  # bad stretches: refused before any file is read
     if args.output != STDIO:
         check_writable(args.output)  # a missing pyarrow is told before any file is read
     parts = _parts(args.output, args.resume)
@@ -105,6 +106,7 @@ def run(args: argparse.Namespace) -> ExitStatus:
                 parts=parts,
                 allow_outside=args.allow_outside,
                 units=args.system,  # us: the SI columns, then the US ones (start_ft, ...)
+                exclusions=left_out,
             )
         except ClusterError as exc:  # every worker or the scheduler lost: say what is kept
             raise UsageError(f"--scheduler: {_kept(exc, parts)}") from exc

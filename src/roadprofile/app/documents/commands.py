@@ -193,29 +193,48 @@ def survey_document(
     worst: int = 5,
     notes=(),
 ) -> dict:
-    """``survey --json``: files ok and failed, km surveyed, km per ISO 8608 class, the worst
-    segments by IRI, and each failure (also a warning).
+    """``survey --json``: files ok and failed, km surveyed and excluded, the IRI over the
+    included length, km per ISO 8608 class, the worst segments by IRI, a summary per file,
+    and each failure (also a warning).
 
     Lengths are of road: each file counts once, by the segments of its first track (the
-    left wheel path of a pair), and so does its km per class. In `units` ``"us"``: the
-    segment and window in ft, the lengths of road in miles (``length_mi``), the worst
-    segments' stations in ft and IRI in in/mi.
+    left wheel path of a pair), and so does its km per class and its IRI
+    (`roadprofile.survey.summary`). Segments that overlap an exclusion (``excluded``) count
+    in ``length_km`` and ``excluded_length_km`` only: the IRI (length-weighted over the
+    included segments), the km per class and the worst segments leave them out. In
+    `units` ``"us"``: the segment and window in ft, the lengths of road in miles
+    (``length_mi``), the worst segments' stations in ft and IRI in in/mi.
     """
-    rows = table[table["error"].isna()]
+    from roadprofile.survey.summary import first_tracks, included, per_file, weighted_iri
+
     failed = table[table["error"].notna()]
-    first = rows.groupby("source", sort=False)["track"].transform("first") == rows["track"]
-    road = rows[first]
+    road = first_tracks(table)
+    kept = included(road)
     length = road["end_m"] - road["start_m"]
-    classes = length.groupby(road["iso8608_class"].fillna("-")).sum().sort_index()
+    kept_length = kept["end_m"] - kept["start_m"]
+    classes = kept_length.groupby(kept["iso8608_class"].fillna("-")).sum().sort_index()
     columns = ["source", "track", "start_m", "end_m", "iri_m_per_km"]
     worst_rows = [  # source and track as they are; the stations and the IRI in `units`
         dict(quantity(k, v, units) if k in columns[2:] else (k, v) for k, v in row.items())
-        for row in rows.nlargest(worst, "iri_m_per_km")[columns].to_dict(orient="records")
+        for row in included(table[table["error"].isna()])
+        .nlargest(worst, "iri_m_per_km")[columns]
+        .to_dict(orient="records")
     ]
     road_key, per_m = ("length_km", 1e-3) if units == "si" else ("length_mi", 1.0 / M_PER_MI)
     sources = list(dict.fromkeys(table["source"]))
     pairs = zip(failed["source"], failed["error"], strict=True)
     failures = [{"source": s, "error": e} for s, e in pairs]
+    excluded_length = float(length.sum() - kept_length.sum())
+    files = [
+        {
+            "source": row["source"],
+            "track": row["track"],
+            road_key: row["length_m"] * per_m,
+            f"excluded_{road_key}": row["excluded_m"] * per_m,
+            **dict([quantity("iri_m_per_km", _number(row["iri_m_per_km"]), units)]),
+        }
+        for row in per_file(table).to_dict(orient="records")
+    ]
     body = {
         "output": output,
         "units": units,
@@ -229,13 +248,29 @@ def survey_document(
         "n_ok": len(sources) - len(failures),
         "n_failed": len(failures),
         "n_segments": int(len(road)),
+        "n_excluded": int(len(road) - len(kept)),
         road_key: float(length.sum()) * per_m,
+        f"excluded_{road_key}": excluded_length * per_m,
+        **dict([quantity("iri_m_per_km", _number(weighted_iri(kept)), units)]),
         "classes": [
             {"road_class": None if name == "-" else name, road_key: float(metres) * per_m}
             for name, metres in classes.items()
         ],
         "worst": worst_rows,
+        "files": files,
         "failed": failures,
     }
     warnings = [f"{f['source']}: {f['error']}" for f in failures]
+    if excluded_length > 0:
+        notes = [
+            *notes,
+            f"IRI, {road_key.removeprefix('length_')} per class and the worst segments are "
+            f"over the included length: the {int(len(road) - len(kept))} segment(s) "
+            "overlapping an exclusion are left out",
+        ]
     return envelope("survey", body, notes=notes, warnings=warnings)
+
+
+def _number(value: float) -> float | None:
+    """A JSON number: None for NaN (no segment with an IRI)."""
+    return None if value != value else float(value)

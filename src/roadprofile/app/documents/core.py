@@ -20,7 +20,7 @@ from roadprofile.app.units import interval_rows, quantity
 
 #: Version of the documents' schema: the major part changes when a key is removed or
 #: changes meaning, the minor part when keys are added.
-SCHEMA_VERSION = "1.3"
+SCHEMA_VERSION = "1.4"
 #: Unit suffixes of numeric keys (SI unless named otherwise).
 UNIT_SUFFIXES = (
     "_m",
@@ -86,6 +86,7 @@ DIMENSIONLESS = frozenset(
         "n_ok",
         "n_failed",
         "n_segments",
+        "n_excluded",
         "count",
         "share",
         "score",

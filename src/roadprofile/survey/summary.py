@@ -1,0 +1,70 @@
+"""The survey's summaries from its table: per file and overall, over the included length.
+
+A file counts once, by the segments of its first track (the left wheel path of a pair);
+its segments marked ``excluded`` (they overlap an exclusion, `roadprofile.exclude`) are
+left out of its length-weighted IRI and counted as its excluded length.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+__all__ = ["first_tracks", "included", "per_file", "weighted_iri"]
+
+
+def first_tracks(table):
+    """The rows of `table` (`roadprofile.survey`) that count for the road: of each file
+    surveyed, its first track's segments; error rows left out."""
+    rows = table[table["error"].isna()]
+    first = rows.groupby("source", sort=False)["track"].transform("first") == rows["track"]
+    return rows[first]
+
+
+def included(rows):
+    """The `rows` that overlap no exclusion (``excluded`` empty)."""
+    marks = rows["excluded"]
+    return rows[marks.isna() | (marks == "")]
+
+
+def weighted_iri(rows) -> float:
+    """The IRI [m/km] of `rows`: the mean of their IRI weighted by their lengths.
+
+    The IRI of a stretch is the mean of the quarter car's slope over it (ASTM E1926-08,
+    8.1.4); over segments of one profile, the mean of their IRIs weighted by their lengths
+    is that mean over their union. Segments without an IRI (NaN) are left out; NaN when
+    none is left.
+
+    References
+    ----------
+    ASTM E1926-08 (2015), Standard Practice for Computing International Roughness Index
+    of Roads from Longitudinal Profile Measurements, section 8.
+    """
+    iri = rows["iri_m_per_km"].to_numpy(dtype=float)
+    length = (rows["end_m"] - rows["start_m"]).to_numpy(dtype=float)
+    keep = np.isfinite(iri) & np.isfinite(length)
+    total = length[keep].sum()
+    return float(np.dot(iri[keep], length[keep]) / total) if total > 0 else float("nan")
+
+
+def per_file(table):
+    """A row per file surveyed: ``source``, ``track`` (its first), ``length_m``,
+    ``excluded_m`` (of its segments that overlap an exclusion) and ``iri_m_per_km`` over
+    the other segments (`weighted_iri`), files in the order of the table."""
+    import pandas as pd
+
+    road = first_tracks(table)
+    found = []
+    for source, rows in road.groupby("source", sort=False):
+        length = float((rows["end_m"] - rows["start_m"]).sum())
+        kept = included(rows)
+        found.append(
+            {
+                "source": source,
+                "track": rows["track"].iloc[0],
+                "length_m": length,
+                "excluded_m": length - float((kept["end_m"] - kept["start_m"]).sum()),
+                "iri_m_per_km": weighted_iri(kept),
+            }
+        )
+    columns = ["source", "track", "length_m", "excluded_m", "iri_m_per_km"]
+    return pd.DataFrame(found, columns=columns)
