@@ -62,13 +62,16 @@ def parse_stretch(
         ``START-END[:REASON]`` with lengths.
     """
     found = split_stretch(text)
-    where = where or repr(text)
     if found is None:
+        from roadprofile.io.messages import clip  # a message quotes a clipped token
+
         raise ProfileError(
-            f"{parameter}: {where}: expected START-END:REASON with lengths, e.g. "
-            f"1200-1350:bridge or 0.5mi-0.6mi:rail crossing, got {text!r}",
+            f"{parameter}: {where or repr(clip(text))}: expected START-END:REASON with "
+            f"lengths, e.g. 1200-1350:bridge or 0.5mi-0.6mi:rail crossing, got "
+            f"{clip(text)!r}",
             parameter=parameter,
         )
+    where = where or repr(text)
     start, end, reason = found
     return (
         metres(start, system, where, parameter),
@@ -89,7 +92,7 @@ def parse_list(
     for item in str(text).split(";"):
         item = item.strip()
         if item:
-            label = f"{where}: {item!r}" if where else repr(item)
+            label = f"{where}: {_quoted(item)}" if where else _quoted(item)
             found.append(parse_stretch(item, system, parameter=parameter, where=label))
     return found
 
@@ -140,8 +143,16 @@ def _sidecar_rows(path, reader, system: str, parameter: str) -> list:
         for key in ("start", "end"):
             i, unit = columns[key]
             cell = row[i].strip() if i < len(row) else ""
-            ends.append(metres(cell + unit, system, f"{where}: {key} {cell!r}", parameter))
+            what = f"{where}: {key} {_quoted(cell)}"
+            ends.append(metres(cell + unit, system, what, parameter))
         i = columns.get("reason", (None,))[0]
         reason = row[i].strip() if i is not None and i < len(row) else ""
         rows.append((ends[0], ends[1], reason, where))
     return rows
+
+
+def _quoted(text: str) -> str:
+    """`text` as a message quotes it: clipped and sanitized (`roadprofile.io.messages`)."""
+    from roadprofile.io.messages import clip
+
+    return repr(clip(text))
