@@ -271,3 +271,41 @@ def test_a_dask_cluster_gives_the_same_marked_table(two_files):
         table = _survey(path, executor=client, workers=None)
     pd.testing.assert_frame_equal(table, alone)
     assert table["excluded"].notna().sum() == 6
+
+
+def test_the_us_summary_validates_and_gives_the_included_iri_in_in_per_mi(cli, roads):
+    folder, _ = roads
+    # lengths with their units: the same stretches in either unit system (a bare number
+    # would be in feet with --units us, as in every length option and sidecar)
+    (folder / "b_leave_outs_m.csv").write_text("start_m,end_m,reason\n300,400,rail\n")
+    path = _manifest(folder, "manifest_units.csv", {
+        "path": ["a.erd", "b.erd"],
+        "start_m": ["", "1000"],
+        "exclusions": ["150m-250m:bridge", ""],
+        "exclusions_file": ["", "b_leave_outs_m.csv"],
+    })
+    table = _survey(path)
+    assert table["excluded"].notna().sum() == 6
+    result = cli("survey", path, "--segment", "100m", "--class-window", "400m", "--workers",
+                 "1", "--units", "us", "-o", folder / "us.csv", "--json")
+    assert result.code == EXIT_OK
+    document = json.loads(result.out)
+    import jsonschema
+
+    jsonschema.validate(document, documents.schema())
+    si = documents.survey_document(table, output="-", segment_length=100.0,
+                                   class_window=400.0)
+    assert document["iri_in_per_mi"] == pytest.approx(si["iri_m_per_km"] * 63.36, rel=1e-12)
+    assert document["excluded_length_mi"] == pytest.approx(300.0 / 1609.344, rel=1e-12)
+    assert [f["excluded_length_mi"] for f in document["files"]] == pytest.approx(
+        [200.0 / 1609.344, 100.0 / 1609.344], rel=1e-12
+    )
+
+
+def test_resume_keeps_the_marks_of_the_parts(two_files, tmp_path):
+    path, alone = two_files
+    parts = tmp_path / "parts"
+    first = _survey(path, parts=parts)
+    assert len(list(parts.glob("*.json"))) == 2
+    pd.testing.assert_frame_equal(_survey(path, parts=parts), first)  # from the parts
+    pd.testing.assert_frame_equal(first, alone)
