@@ -155,3 +155,22 @@ def test_clip_cuts_and_sanitizes():
     assert clip("a\x1bb\nc\x00") == "a\u241bb\u240ac\u2400"  # the control pictures
     assert clip("x\ud8ffy\x85") == "x\ufffdy\ufffd"  # a lone surrogate, a C1 control
     assert repr(clip("\t")) == "'\u2409'"  # repr keeps them: no double escaping
+
+
+def test_the_summary_counts_each_line_of_a_file_named_twice(site, capsys):
+    # the same file on two lines, one of them failing (a channel it does not have), and
+    # another file: 2 ok, 1 failed, of 3
+    import json
+
+    folder = site / "m"
+    sine_road_csv(folder / "b.csv")
+    manifest = folder / "manifest.csv"
+    manifest.write_text(
+        "path,section,channel\nsub/a.csv,S,\nsub/a.csv,T,nosuch\nb.csv,S,\n"
+    )
+    out = folder / "t.csv"
+    argv = ["survey", str(manifest), "-o", str(out), "--workers", "1", "--json"]
+    assert main(argv) == EXIT_SOME_FAILED
+    document = json.loads(capsys.readouterr().out)
+    assert (document["n_files"], document["n_ok"], document["n_failed"]) == (3, 2, 1)
+    assert "nosuch" in document["failed"][0]["error"]

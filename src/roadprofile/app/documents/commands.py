@@ -221,7 +221,9 @@ def survey_document(
         .to_dict(orient="records")
     ]
     road_key, per_m = ("length_km", 1e-3) if units == "si" else ("length_mi", 1.0 / M_PER_MI)
-    sources = list(dict.fromkeys(table["source"]))
+    # each source named is a file surveyed or a failure (a line naming a file named before
+    # is a failure of its own, though its source is that file's)
+    surveyed = table.loc[table["error"].isna(), "source"].nunique()
     pairs = zip(failed["source"], failed["error"], strict=True)
     failures = [{"source": s, "error": e} for s, e in pairs]
     excluded_length = float(length.sum() - kept_length.sum())
@@ -244,8 +246,8 @@ def survey_document(
                 quantity("class_window_m", float(class_window), units),
             ]
         ),
-        "n_files": len(sources),
-        "n_ok": len(sources) - len(failures),
+        "n_files": surveyed + len(failures),
+        "n_ok": surveyed,
         "n_failed": len(failures),
         "n_segments": int(len(road)),
         "n_excluded": int(len(road) - len(kept)),
