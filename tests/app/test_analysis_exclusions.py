@@ -177,3 +177,127 @@ def test_a_stretch_outside_the_passes_is_refused_naming_the_option(cli, road_fil
     assert code == 2
     assert "--exclude:" in err and "350 to 450 m (past the end)" in err
     assert len(err.strip().splitlines()) == 1
+
+
+# -- follow-ups: the summary's range, the figure captions, the wheel paths' table ------------
+@pytest.fixture(scope="module")
+def rough_bridge_file(tmp_path_factory):
+    """The road of `road_file` with a 10 mm, 5 m sine over 110-140 m: the bridge's interval
+    (100-150 m) is then by far the roughest, and the lowest interval lies elsewhere."""
+    folder = tmp_path_factory.mktemp("rough_bridge")
+    road = rp.synthesize("C", length=LENGTH, dx=DX, seed=11, band=(0.011, 2.0))
+    x = road.distance
+    bump = np.where((x >= 110.0) & (x < 140.0), 0.01 * np.sin(2 * np.pi * (x - 110.0) / 5.0), 0)
+    path = folder / "rough.csv"
+    rp.write(rp.Profile(road.elevation + bump, DX, road.start, "rough"), path)
+    return path, rp.detrend(rp.read(path), "linear")
+
+
+def _summary_iri(page: str) -> str:
+    start = page.index("<th>IRI (ASTM E1926)</th>")
+    return page[start : page.index("</tr>", start)]
+
+
+def test_report_summary_range_is_over_the_intervals_left_in_and_says_so(
+    cli, rough_bridge_file, tmp_path
+):
+    path, detrended = rough_bridge_file
+    per_interval = rp.iri(detrended, segment_length=50.0).to_numpy()
+    assert per_interval.argmax() == 2  # the bridge's interval is the roughest
+    kept = np.delete(per_interval, 2)
+    html = tmp_path / "report.html"
+    code, _, err = cli(
+        "report", path, "-o", html, "--speeds", "60", "--detrend", "linear",
+        "--exclude", "100-150:bridge",
+    )
+    assert code == 0, err
+    row = _summary_iri(html.read_text())
+    expected = f"per 50 m overlapping no exclusion: {kept.min():.2f}–{kept.max():.2f} m/km"
+    assert expected in row
+    assert f"{per_interval.max():.2f}" not in row
+    assert "overall values over the included 350 m of 400 m (excluded: 100 to 150 m" in row
+    code, _, err = cli("report", path, "-o", html, "--speeds", "60", "--detrend", "linear")
+    assert code == 0, err
+    row = _summary_iri(html.read_text())
+    whole = f"per 50 m: {per_interval.min():.2f}–{per_interval.max():.2f} m/km"
+    assert whole in row and "exclusion" not in row and "included" not in row
+
+
+def test_the_range_of_an_analysis_leaves_out_every_interval_an_exclusion_touches(road_file):
+    from roadprofile.app.analysis import analyze
+
+    _, _, road = road_file
+    plain = rp.iri(rp.detrend(road, "linear"), segment_length=50.0).to_numpy()
+    # 120-160 m reaches into the third and the fourth interval: both are left out
+    analysis = analyze(rp.exclude(road, [(120.0, 160.0, "works")]), detrend="linear", ride=False)
+    kept = np.delete(plain, [2, 3])
+    assert analysis.iri_segment_range == pytest.approx((kept.min(), kept.max()), rel=1e-12)
+    whole = analyze(road, detrend="linear", ride=False).iri_segment_range
+    assert whole == pytest.approx((plain.min(), plain.max()), rel=1e-12)
+    everything = analyze(
+        rp.exclude(road, [(road.start, road.end, "all")]), detrend="linear", ride=False
+    )
+    assert everything.iri_segment_range is None
+
+
+def _captions(page: str) -> dict:
+    """Each figure's caption, by the figure's alt text."""
+    import re
+
+    found = re.findall(r'<img src="[^"]*" alt="([^"]*)"[^>]*><figcaption>(.*?)</figcaption>',
+                       page, flags=re.S)
+    return dict(found)
+
+
+def test_report_distance_figures_say_the_grey_spans_are_the_exclusions(cli, road_file, tmp_path):
+    _, path, _ = road_file
+    html = tmp_path / "report.html"
+    code, _, err = cli(
+        "report", path, "-o", html, "--speeds", "60", "--detrend", "linear",
+        "--exclude", "100-150:bridge", "--exclude", "300-310:rail",
+    )
+    assert code == 0, err
+    captions = _captions(html.read_text())
+    sentence = "Grey spans: the stretches excluded from the statistics (100–150 m, bridge; "
+    sentence += "300–310 m, rail)."
+    spanned = [alt for alt, text in captions.items() if text.rstrip().endswith(sentence)]
+    # the passes, the road, the IRI per interval and the continuous IRI: along the distance
+    assert len(spanned) == 4, captions
+    assert any("continuous IRI" in captions[alt] for alt in spanned)
+    assert any("Bars: the IRI of each interval" in captions[alt] for alt in spanned)
+    assert any("The analysed profile." in captions[alt] for alt in spanned)
+    others = [text for alt, text in captions.items() if alt not in spanned]
+    assert others and not any("Grey spans" in text for text in others)
+    code, _, err = cli("report", path, "-o", html, "--speeds", "60", "--detrend", "linear")
+    assert code == 0, err
+    assert "Grey spans" not in html.read_text()
+
+
+def test_analyze_text_marks_the_wheel_paths_intervals_as_the_tables_do(cli, tmp_path):
+    left = rp.synthesize("B", length=LENGTH, dx=DX, seed=3, band=(0.011, 2.0))
+    right = rp.synthesize("B", length=LENGTH, dx=DX, seed=4, band=(0.011, 2.0))
+    path = tmp_path / "paths.csv"
+    rows = zip(left.distance, left.elevation, right.elevation, strict=True)
+    path.write_text(
+        "distance_m,LEFT_m,RIGHT_m\n" + "".join(f"{x:.4f},{a:.6e},{b:.6e}\n" for x, a, b in rows)
+    )
+    stretches = [(120.0, 160.0, "bridge"), (300.0, 310.0, "rail")]
+    code, out, err = cli(
+        "analyze", path, "--detrend", "linear", "--exclude", "120-160:bridge",
+        "--exclude", "300-310:rail",
+    )
+    assert code == 0, err
+    lines = out.splitlines()
+    head = next(i for i, line in enumerate(lines) if line.startswith("Wheel paths LEFT / RIGHT"))
+    assert lines[head + 1].split() == ["from", "[m]", "to", "[m]", "MRI", "[m/km]", "HRI",
+                                       "[m/km]", "excluded"]
+    table = lines[head + 2 : head + 2 + 8]
+    marks = []
+    for line in table:
+        start, end, _, _, *reason = line.split()
+        assert reason == ([_mark(float(start), float(end), stretches)] if reason else [])
+        marks.append(" ".join(reason))
+    assert marks == ["", "", "bridge", "bridge", "", "", "rail", ""]
+    code, out, err = cli("analyze", path, "--detrend", "linear")
+    assert code == 0, err
+    assert "excluded" not in out

@@ -177,9 +177,15 @@ class Analysis:
 
     @property
     def iri_segment_range(self) -> tuple[float, float] | None:
-        """The lowest and highest IRI per interval of `road` [m/km] (None: no intervals)."""
-        values = None if self.iri_segments is None else self.iri_segments.to_numpy()
-        return None if values is None else (float(values.min()), float(values.max()))
+        """The lowest and highest IRI per interval of `road` [m/km], over the intervals
+        that overlap no exclusion (`roadprofile.exclude`), as the overall IRI is over the
+        included length (None: no intervals, or every interval overlaps an exclusion)."""
+        from roadprofile.smoothness.exclusions import excluded
+
+        if self.iri_segments is None:
+            return None
+        values = self.iri_segments.to_numpy()[(excluded(self.iri_segments) == "").to_numpy()]
+        return (float(values.min()), float(values.max())) if values.size else None
 
     @property
     def lowest_iri_correlation(self) -> float | None:

@@ -477,6 +477,8 @@ def pair_text(pair: dict) -> str:
             "HRI [m/km]": segments["hri_m_per_km"].to_numpy(),
         }
     )
+    if "excluded" in segments:  # marked (`roadprofile.exclusions.mark`): as the tables are
+        table["excluded"] = excluded(segments).to_numpy()
     iris = ", ".join(f"{name} {value:.3f}" for name, value in pair["iri"].items() if value)
     return "\n".join(
         [

@@ -120,6 +120,20 @@ def marked(table: dict, reasons: Any) -> dict:
     return {**table, "headers": [*table["headers"], "excluded"], "rows": rows}
 
 
+def spans_caption(profile: Profile) -> str:
+    """The sentence a distance figure's caption ends with when `profile` has exclusions
+    (`roadprofile.exclude`, drawn as grey spans); ``""`` without (the caption as it was)."""
+    from roadprofile.smoothness.exclusions import of
+
+    rows = of(profile)
+    if not rows:
+        return ""
+    each = "; ".join(
+        f"{start:g}–{end:g} m" + (f", {reason}" if reason else "") for start, end, reason in rows
+    )
+    return f" Grey spans: the stretches excluded from the statistics ({each})."
+
+
 def counted(number: int, one: str, many: str) -> str:
     return f"{number} {one if number == 1 else many}"
 

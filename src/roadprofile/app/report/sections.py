@@ -32,10 +32,12 @@ from roadprofile.app.report.cells import (
     pi_in_per_mi,
     ride_table,
     smoothness_track,
+    spans_caption,
     text_cell,
     verdict_words,
 )
 from roadprofile.smoothness.exclusions import excluded
+from roadprofile.smoothness.exclusions import note as exclusion_note
 
 
 def summary_section(analysis) -> dict:
@@ -59,11 +61,16 @@ def summary_section(analysis) -> dict:
         )
     if analysis.iri is not None:
         text = f"{iri_text(analysis.iri)} overall: {analysis.iri_condition} (FHWA)"
+        excluded_note = exclusion_note(road)
         if analysis.iri_segment_range is not None:
             lowest, highest = analysis.iri_segment_range
+            among = " overlapping no exclusion" if excluded_note else ""
             text += (
-                f"; per {analysis.iri_segment_length:g} m: {lowest:.2f}–{highest:.2f} m/km"
+                f"; per {analysis.iri_segment_length:g} m{among}: "
+                f"{lowest:.2f}–{highest:.2f} m/km"
             )
+        if excluded_note:  # the same words as the IRI section's note
+            text += f"; {excluded_note}"
         items.append(("IRI (ASTM E1926)", text))
     if analysis.lowest_iri_correlation is not None:
         worst = analysis.lowest_iri_correlation
@@ -141,6 +148,7 @@ _REPEATABILITY_COLUMNS = {
 def passes_section(analysis) -> dict:
     section: dict[str, Any] = {
         "figure": figures.passes_figure(analysis),
+        "spans": spans_caption(analysis.road),
         "several": bool(analysis.aligned),
         "repeatable": analysis.repeatable,
         "threshold": f"{REPEATABILITY_THRESHOLD:.2f}",
@@ -165,7 +173,11 @@ def passes_section(analysis) -> dict:
 
 
 def profile_section(analysis) -> dict:
-    return {"figure": figures.road_figure(analysis), "history": list(analysis.road.history)}
+    return {
+        "figure": figures.road_figure(analysis),
+        "spans": spans_caption(analysis.road),
+        "history": list(analysis.road.history),
+    }
 
 
 # ProfileStats field -> (header, format)
@@ -291,6 +303,7 @@ def iri_section(analysis) -> dict | None:
         "bands_source": IRI_BANDS_SOURCE,
         "interval": f"{analysis.iri_segment_length:g}",
         "figure": None,
+        "spans": spans_caption(analysis.road),
         "table": None,
         "expected": _expected_iri(analysis),
     }

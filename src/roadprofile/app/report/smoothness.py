@@ -19,6 +19,7 @@ from roadprofile.app.report.cells import (
     number_cell,
     pi_in_per_mi,
     smoothness_track,
+    spans_caption,
     text_cell,
     track_text,
 )
@@ -136,6 +137,7 @@ def smoothness_section(analysis) -> dict:
             excluded(track.localized),
         ),
         figure=figures.continuous_figure(analysis, details.continuous_iri, limit, track.localized),
+        spans=spans_caption(analysis.road),
     )
     return section
 
