@@ -301,3 +301,33 @@ def test_analyze_text_marks_the_wheel_paths_intervals_as_the_tables_do(cli, tmp_
     code, out, err = cli("analyze", path, "--detrend", "linear")
     assert code == 0, err
     assert "excluded" not in out
+
+
+def test_analyze_iri_and_smoothness_mark_the_same_intervals_with_the_same_reasons(cli, road_file):
+    _, path, _ = road_file
+    stretches = [(120.0, 160.0, "bridge"), (300.0, 310.0, "rail")]
+    options = ["--exclude", "120-160:bridge", "--exclude", "300-310:rail"]
+    # the marks expected from the intervals' ends alone (touching is not overlapping)
+    expected = {(a, a + 50.0): _mark(a, a + 50.0, stretches) for a in np.arange(0.0, 400.0, 50)}
+    assert list(expected.values()) == ["", "", "bridge", "bridge", "", "", "rail", ""]
+    code, out, err = cli("analyze", path, "--detrend", "linear", *options)
+    assert code == 0, err
+    (line,) = [x for x in out.splitlines() if x.startswith("IRI intervals overlapping")]
+    listed = ", ".join(f"{a:g}-{b:g} m ({r})" for (a, b), r in expected.items() if r)
+    assert line == f"IRI intervals overlapping an exclusion: {listed}"
+    code, out, err = cli("iri", path, "--segment", "50m", *options)
+    assert code == 0, err
+    by_iri = {}
+    for row in out.splitlines()[2:]:
+        start, _, end, _, _, *rest = row.split()
+        by_iri[(float(start), float(end))] = rest[1] if rest else ""
+    assert by_iri == expected
+    code, out, err = cli("smoothness", path, "--segment", "50m", *options, "--json")
+    assert code == 0, err
+    (track,) = json.loads(out)["files"][0]["tracks"]
+    by_smoothness = {(s["start_m"], s["end_m"]): s["excluded"] for s in track["segments"]}
+    assert by_smoothness == expected
+    note = "overall values over the included 350 m of 400 m (excluded: 120 to 160 m (bridge)"
+    for command in (["iri", path], ["smoothness", path], ["analyze", path, "--detrend", "linear"]):
+        code, out, err = cli(*command, *options)
+        assert code == 0 and note in out + err, command
