@@ -6,6 +6,7 @@ closed form, all modal recursions as one rescaled cumulative sum, no loop over t
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -30,6 +31,8 @@ _MAX_CONDITION = 1e10
 # multiply-adds per matrix product call: OpenBLAS runs a product on one thread up to
 # M N K = 65536 * 4, and these small memory-bound products only slow down on two threads
 _GEMM_WORK = 262144
+# a road gain below this fraction of the magnitudes of its terms is an exact zero
+_ROAD_ZERO = 1e-10
 # the largest log-rescaling |Re lambda| * step * block of a mode in the cumulative sum
 _MAX_GROWTH = 300.0
 
@@ -184,11 +187,10 @@ def simulate(
     profile = tyre.road(profile)
     wheelbase = car.wheelbase
     step = _output_step(profile.dx / speed, dt)
-    model = car.state_space()
-    modes = _modes(model.A)
+    plan = _plan(car, step)
     # values per time step, the bound of the sample cap: kept as it was with a 12-row modal
     # basis (an over-estimate now: the outputs, two slope rows, the jumps and the index)
-    per_step = 2 * modes.lam.size + 4 + 2 + 2 * len(OUTPUTS) + 1
+    per_step = 2 * plan.modes.lam.size + 4 + 2 + 2 * len(OUTPUTS) + 1
     count = checks.sample_count(
         np.floor(max(profile.length - wheelbase, 0.0) / (speed * step) + _TOL) + 1,
         "dt" if dt is not None else "profile",
@@ -213,7 +215,7 @@ def simulate(
         grid.road(offset / profile.dx, outputs[wheel - 2], slopes[wheel], jumps[wheel])
         for wheel, offset in enumerate((wheelbase, 0.0))
     )
-    _outputs(model, modes, roads, jumps, store, step)
+    _outputs(plan, roads, jumps, store)
     times = np.arange(count, dtype=float)  # j * step, as float: the same numbers as
     times *= step  # step * arange(count), without its slow integer-to-float product
     frame = pd.DataFrame(
@@ -304,7 +306,71 @@ class _Grid:
         return _Road(0.0, 0.0, common, index, lag, jump)
 
 
-def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -> None:
+class _Plan(NamedTuple):
+    """What `simulate` needs of one car at one output step: computed once (`_plan`)."""
+
+    model: StateSpaceModel
+    modes: _Modes
+    beta: np.ndarray  # V^-1 B of the road heights, modes x wheels
+    kappa: np.ndarray  # C V weight / lambda^2, outputs x modes
+    modal_gains: np.ndarray  # outputs but the road x (Re G, Im G interleaved per mode)
+    road_rows: tuple[slice, ...]  # runs of outputs with a road term
+    road_gains: np.ndarray  # those outputs x (r front, r rear, r' front, r' rear)
+    block: int  # output steps per block of the recursion and the products
+    powers: _Powers
+
+
+class _Powers(NamedTuple):
+    """The tables of `_Recursion` for one block length."""
+
+    poles: np.ndarray  # p = exp(lambda step)
+    direct: np.ndarray  # the modes that run through sosfilt
+    power: np.ndarray  # p^i, block x modes
+    inverse: np.ndarray  # p^-i
+
+
+@functools.lru_cache(maxsize=16)
+def _plan(car: HalfCar, step: float) -> _Plan:
+    """The car's modes and output gains and the recursion's tables at `step` (a car is
+    immutable and simulated again and again: over roads, speeds, tracks)."""
+    model = car.state_space()
+    modes = _modes(model.A)
+    c, d = model.C, model.D
+    lam = modes.lam
+    beta = modes.rows @ model.B[:, :2]
+    kappa = (c @ modes.vectors) * (modes.weight / lam**2)
+    rows = len(OUTPUTS) - 2  # the road heights are outputs as they are
+    modal_gains = np.empty((rows, 2 * lam.size))
+    modal_gains[:, 0::2] = kappa.real[:rows]
+    modal_gains[:, 1::2] = -kappa.imag[:rows]
+    road = [(d[:rows, :2], (kappa * lam)[:rows], beta), (d[:rows, 2:], kappa[:rows], beta)]
+    gains = np.hstack([direct - (modal @ wheels).real for direct, modal, wheels in road])
+    # the terms of a gain that is zero in exact arithmetic (no static road gain of an
+    # acceleration, a deflection, a tyre force: M q'' = ... cancels D) leave it at the
+    # rounding level of their magnitudes (~1e-15 of them; a real gain is ~0.1 of them)
+    scale = np.hstack([abs(direct) + abs(modal) @ abs(wheels) for direct, modal, wheels in road])
+    gains[abs(gains) <= _ROAD_ZERO * scale] = 0.0
+    used = np.flatnonzero(gains.any(axis=1))
+    cuts = np.flatnonzero(np.diff(used) > 1) + 1
+    runs = tuple(slice(run[0], run[-1] + 1) for run in np.split(used, cuts) if run.size)
+    block = max(1, _GEMM_WORK // modal_gains.size)
+    plan = _Plan(
+        model,
+        modes,
+        beta,
+        kappa,
+        modal_gains,
+        runs,
+        gains[used],
+        block,
+        _recursion_powers(lam, step, block),
+    )
+    for table in (*plan.powers, plan.modal_gains, plan.road_gains, plan.beta, plan.kappa):
+        table.flags.writeable = False  # shared by every later call
+    return plan
+
+
+def _outputs(plan: _Plan, roads, jumps, store) -> None:
     """Fill the first rows of `store` with the outputs ``y(t_j)``, rows `OUTPUTS`, exact
     for the piecewise-linear road. Its last four rows already hold the road heights
     (front, rear: the last two outputs) and slopes after ``t_j`` (front, rear).
@@ -314,33 +380,21 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
     recursion over the grid (`_Recursion`). Block by block (at most `_GEMM_WORK`
     multiply-adds per product, so that it runs on one thread and the work arrays stay in
     cache) the recursion leaves ``G`` time-major and contiguous (``Re G, Im G``
-    interleaved), and the other outputs of the block are its product with an 11 x 8 gain
-    matrix plus the product of the road rows ``r, r'`` with an 11 x 4 one: no transposing
-    copy and no strided arithmetic, which cost more than the products.
+    interleaved), and the outputs of the block are its product with an 11 x 8 gain
+    matrix, plus, for the outputs with a road term (displacements, body velocity), the
+    product of the road rows ``r, r'`` with their gains: no transposing copy and no
+    strided arithmetic, which cost more than the products.
     """
-    a, b, c, d = model
-    b = b[:, :2]
-    lam = modes.lam
+    a, b = plan.model.A, plan.model.B[:, :2]
+    lam, beta = plan.modes.lam, plan.beta
     initial = np.array([wheel.initial_height for wheel in roads])
     # static equilibrium of the state equation: A x + B r = 0 (q = K^-1 K_r r, q' = 0)
     state0 = -np.linalg.solve(a, b @ initial)
-    beta = modes.rows @ b  # modes x wheels
     slope0 = np.array([wheel.initial_slope for wheel in roads])
-    constant = modes.rows @ state0 + beta @ initial / lam + beta @ slope0 / lam**2
-    kappa = (c @ modes.vectors) * (modes.weight / lam**2)
-    size = lam.size
-    # the product runs over Re G, Im G interleaved per mode (G time-major, viewed as
-    # reals), then over r (front, rear) and r' (front, rear), the last four rows of
-    # `store` (r' stands for the road velocity of D u too, corrected where an output is
-    # on a knot: _velocity_terms). The outputs r themselves are not part of it.
+    constant = plan.modes.rows @ state0 + beta @ initial / lam + beta @ slope0 / lam**2
     rows = len(OUTPUTS) - 2
-    modal_gains = np.empty((rows, 2 * size))
-    modal_gains[:, 0::2] = kappa.real[:rows]
-    modal_gains[:, 1::2] = -kappa.imag[:rows]
-    road_gains = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real
-    road_gains = np.ascontiguousarray(road_gains[:rows])
     road = store[rows:]
-    out = store[: len(OUTPUTS)]
+    out = store[:rows]
 
     count = jumps.shape[1]
     shared = _shared_gain(roads, lam, beta)
@@ -348,9 +402,11 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
         forcing, mix = _knot_forcing(roads, count, lam, beta), None
     else:  # F = shared @ jumps as one real product: Re F, Im F interleaved = F time-major
         forcing, mix = None, np.ascontiguousarray(shared.T).view(float)
-    block = min(max(1, _GEMM_WORK // modal_gains.size), count)  # steps per block
-    recursion = _Recursion(lam, step, block, lam**2 * constant)
-    partial = np.empty((rows, block))
+    block = min(plan.block, count)
+    recursion = _Recursion(plan.powers, block, lam**2 * constant)
+    gains, runs = plan.modal_gains, plan.road_rows
+    road_gains = plan.road_gains
+    partial = np.empty((road_gains.shape[0], block))
     for j0 in range(0, count, block):
         j1 = min(j0 + block, count)
         work = recursion.work[: j1 - j0]
@@ -359,10 +415,22 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
         else:
             work[...] = forcing[j0:j1]
         recursion.advance(work)
-        np.matmul(modal_gains, work.view(float).T, out=out[:rows, j0:j1])
+        np.matmul(gains, work.view(float).T, out=out[:, j0:j1])
         road_part = np.matmul(road_gains, road[:, j0:j1], out=partial[:, : j1 - j0])
-        out[:rows, j0:j1] += road_part
-    _velocity_terms(out, d[:, 2:], roads, jumps)
+        first = 0
+        for run in runs:
+            last = first + run.stop - run.start
+            out[run, j0:j1] += road_part[first:last]
+            first = last
+    _velocity_terms(store, plan.model.D[:, 2:], roads, jumps)
+
+
+def _recursion_powers(lam: np.ndarray, step: float, block: int) -> _Powers:
+    scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
+    rate = step * np.where(scaled, lam, 0.0)
+    return _Powers(
+        np.exp(lam * step), np.flatnonzero(~scaled), _powers(rate, block), _powers(-rate, block)
+    )
 
 
 class _Recursion:
@@ -376,14 +444,10 @@ class _Recursion:
     `scipy.signal.sosfilt` instead.
     """
 
-    def __init__(self, lam: np.ndarray, step: float, block: int, start: np.ndarray) -> None:
-        self.block = block
-        self.poles = np.exp(lam * step)
-        scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
-        self.direct = np.flatnonzero(~scaled)
-        rate = step * np.where(scaled, lam, 0.0)
-        self.power, self.inverse = _powers(rate, block), _powers(-rate, block)
-        self.work = np.empty((block, lam.size), dtype=complex)
+    def __init__(self, powers: _Powers, block: int, start: np.ndarray) -> None:
+        self.poles, self.direct = powers.poles, powers.direct
+        self.power, self.inverse = powers.power, powers.inverse
+        self.work = np.empty((block, start.size), dtype=complex)
         self.carry = start.astype(complex)  # p G(j0 - 1); for j0 = 0 from the initial state
 
     def advance(self, work: np.ndarray) -> None:
