@@ -31,8 +31,6 @@ _MAX_CONDITION = 1e10
 # multiply-adds per matrix product call: OpenBLAS runs a product on one thread up to
 # M N K = 65536 * 4, and these small memory-bound products only slow down on two threads
 _GEMM_WORK = 262144
-# a road gain below this fraction of the magnitudes of its terms is an exact zero
-_ROAD_ZERO = 1e-10
 # the largest log-rescaling |Re lambda| * step * block of a mode in the cumulative sum
 _MAX_GROWTH = 300.0
 
@@ -205,11 +203,12 @@ def simulate(
             parameter="profile",
         )
 
-    # the outputs, then the road slopes after t_j (the state convention: front, rear);
-    # the road heights are the last two outputs, so the road is the last four rows
-    store = np.empty((len(OUTPUTS) + 2, count))
-    outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) :]
-    jumps = np.zeros((2, count))
+    # the outputs, then the road slopes after t_j and the slope changes at t_j (the state
+    # convention: front, rear); the road heights are the last two outputs, so the road
+    # is the last six rows
+    store = np.empty((len(OUTPUTS) + 4, count))
+    outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) : len(OUTPUTS) + 2]
+    jumps = store[len(OUTPUTS) + 2 :]  # the slope changes per output (front, rear)
     grid = _Grid(profile.elevation, speed / profile.dx, step, count)
     roads = tuple(
         grid.road(offset / profile.dx, outputs[wheel - 2], slopes[wheel], jumps[wheel])
@@ -241,7 +240,8 @@ class _Grid:
 
     def road(self, first: float, height, slope, jumps: np.ndarray) -> _Road:
         """Fill the rows `height`, `slope` (after each output) and ``jumps`` (slope
-        changes per output) for the axle at fractional sample `first` at t = 0."""
+        changes per output, zero where there is none) for the axle at fractional
+        sample `first` at t = 0."""
         n = self.z.size
         start = min(int(math.floor(first + _TOL)), n - 2)
         if self.substeps is None:
@@ -278,7 +278,10 @@ class _Grid:
         offset = (start + 1 - first) * m
         j0 = min(math.ceil(offset - _TOL), count)
         number = max(0, min(z.size - 2 - start, -(-(count - j0) // m)))
+        if m > 1:
+            jumps[:] = 0.0
         jumps[j0 : j0 + number * m : m] = self.kinks[start : start + number]
+        jumps[:j0] = jumps[j0 + (number - 1) * m + 1 :] = 0.0
         slope[:j0] = self.slopes[start]
         end = min(j0 + number * m, count)
         following = self.slopes[start + 1 : start + 1 + number]
@@ -312,10 +315,8 @@ class _Plan(NamedTuple):
     model: StateSpaceModel
     modes: _Modes
     beta: np.ndarray  # V^-1 B of the road heights, modes x wheels
-    kappa: np.ndarray  # C V weight / lambda^2, outputs x modes
     modal_gains: np.ndarray  # outputs but the road x (Re G, Im G interleaved per mode)
-    road_rows: tuple[slice, ...]  # runs of outputs with a road term
-    road_gains: np.ndarray  # those outputs x (r front, r rear, r' front, r' rear)
+    road_gains: np.ndarray  # outputs but the road x (r, r' front and rear, knot jumps)
     block: int  # output steps per block of the recursion and the products
     powers: _Powers
 
@@ -331,8 +332,9 @@ class _Powers(NamedTuple):
 
 @functools.lru_cache(maxsize=16)
 def _plan(car: HalfCar, step: float) -> _Plan:
-    """The car's modes and output gains and the recursion's tables at `step` (a car is
-    immutable and simulated again and again: over roads, speeds, tracks)."""
+    """The car's modes, its output gains and the recursion's tables at `step`: a car is
+    immutable and simulated again and again (roads, speeds, tracks), and these cost as
+    much as a tenth of a 10 km simulation."""
     model = car.state_space()
     modes = _modes(model.A)
     c, d = model.C, model.D
@@ -343,29 +345,19 @@ def _plan(car: HalfCar, step: float) -> _Plan:
     modal_gains = np.empty((rows, 2 * lam.size))
     modal_gains[:, 0::2] = kappa.real[:rows]
     modal_gains[:, 1::2] = -kappa.imag[:rows]
-    road = [(d[:rows, :2], (kappa * lam)[:rows], beta), (d[:rows, 2:], kappa[:rows], beta)]
-    gains = np.hstack([direct - (modal @ wheels).real for direct, modal, wheels in road])
-    # the terms of a gain that is zero in exact arithmetic (no static road gain of an
-    # acceleration, a deflection, a tyre force: M q'' = ... cancels D) leave it at the
-    # rounding level of their magnitudes (~1e-15 of them; a real gain is ~0.1 of them)
-    scale = np.hstack([abs(direct) + abs(modal) @ abs(wheels) for direct, modal, wheels in road])
-    gains[abs(gains) <= _ROAD_ZERO * scale] = 0.0
-    used = np.flatnonzero(gains.any(axis=1))
-    cuts = np.flatnonzero(np.diff(used) > 1) + 1
-    runs = tuple(slice(run[0], run[-1] + 1) for run in np.split(used, cuts) if run.size)
+    road_gains = np.empty((rows, 6))
+    road_gains[:, :4] = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real[
+        :rows
+    ]
+    # an output exactly on a knot sees the mean of both slopes, r' - jump / 2, where the
+    # product uses the slope after the knot: D_v (-jump / 2), used where every knot of
+    # the wheel is on an output (the jumps rows are zero otherwise, see _outputs)
+    road_gains[:, 4:] = -0.5 * d[:rows, 2:]
     block = max(1, _GEMM_WORK // modal_gains.size)
     plan = _Plan(
-        model,
-        modes,
-        beta,
-        kappa,
-        modal_gains,
-        runs,
-        gains[used],
-        block,
-        _recursion_powers(lam, step, block),
+        model, modes, beta, modal_gains, road_gains, block, _recursion_powers(lam, step, block)
     )
-    for table in (*plan.powers, plan.modal_gains, plan.road_gains, plan.beta, plan.kappa):
+    for table in (*plan.powers, *plan.model, *plan.modes, plan.modal_gains, plan.road_gains):
         table.flags.writeable = False  # shared by every later call
     return plan
 
@@ -404,9 +396,13 @@ def _outputs(plan: _Plan, roads, jumps, store) -> None:
         forcing, mix = None, np.ascontiguousarray(shared.T).view(float)
     block = min(plan.block, count)
     recursion = _Recursion(plan.powers, block, lam**2 * constant)
-    gains, runs = plan.modal_gains, plan.road_rows
-    road_gains = plan.road_gains
-    partial = np.empty((road_gains.shape[0], block))
+    gains, road_gains = plan.modal_gains, plan.road_gains
+    if not all(wheel.on_grid for wheel in roads):  # the knot velocity term of a wheel
+        road_gains = road_gains.copy()  # whose knots are all on outputs only
+        for wheel, axle in enumerate(roads):
+            if not axle.on_grid:
+                road_gains[:, 4 + wheel] = 0.0
+    partial = np.empty((rows, block))
     for j0 in range(0, count, block):
         j1 = min(j0 + block, count)
         work = recursion.work[: j1 - j0]
@@ -417,12 +413,8 @@ def _outputs(plan: _Plan, roads, jumps, store) -> None:
         recursion.advance(work)
         np.matmul(gains, work.view(float).T, out=out[:, j0:j1])
         road_part = np.matmul(road_gains, road[:, j0:j1], out=partial[:, : j1 - j0])
-        first = 0
-        for run in runs:
-            last = first + run.stop - run.start
-            out[run, j0:j1] += road_part[first:last]
-            first = last
-    _velocity_terms(store, plan.model.D[:, 2:], roads, jumps)
+        out[:, j0:j1] += road_part
+    _velocity_terms(store, plan.model.D[:, 2:], roads)
 
 
 def _recursion_powers(lam: np.ndarray, step: float, block: int) -> _Powers:
@@ -476,16 +468,15 @@ def _powers(rate: np.ndarray, count: int) -> np.ndarray:
     return (coarse[:, None, :] * fine[None, :, :]).reshape(-1, rate.size)[:count]
 
 
-def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads, jumps: np.ndarray) -> None:
-    """Add ``D_v (v - r')``: an output exactly on a knot sees the mean of both slopes,
-    ``v = r' - jump / 2``, where the product used the slope after the knot."""
+def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads) -> None:
+    """Add ``D_v (v - r')`` at the outputs exactly on a knot of a wheel whose other knots
+    are not all on outputs (the product does the others): such an output sees the mean
+    of both slopes, ``v = r' - jump / 2``, where the product used the slope after it."""
     for wheel, road in enumerate(roads):
+        if not road.half_steps.size:
+            continue
         for row in np.flatnonzero(gain[:, wheel]):
-            factor = -0.5 * gain[row, wheel]
-            if road.on_grid:
-                out[row] += factor * jumps[wheel]
-            if road.half_steps.size:
-                np.add.at(out[row], road.half_steps, factor * road.half_jumps)
+            np.add.at(out[row], road.half_steps, -0.5 * gain[row, wheel] * road.half_jumps)
 
 
 def _shared_gain(roads, lam: np.ndarray, beta: np.ndarray) -> np.ndarray | None:
