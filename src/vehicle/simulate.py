@@ -203,18 +203,17 @@ def simulate(
             parameter="profile",
         )
 
-    # the outputs, then the road slopes after t_j and the slope changes at t_j (the state
-    # convention: front, rear); the road heights are the last two outputs, so the road
-    # is the last six rows
-    store = np.empty((len(OUTPUTS) + 4, count))
-    outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) : len(OUTPUTS) + 2]
-    jumps = store[len(OUTPUTS) + 2 :]  # the slope changes per output (front, rear)
+    # the outputs, then the road slopes after t_j (the state convention: front, rear);
+    # the road heights are the last two outputs, so the road is the last four rows
+    store = np.empty((len(OUTPUTS) + 2, count))
+    outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) :]
+    jumps = np.empty((2, count))  # the slope changes per output (front, rear)
     grid = _Grid(profile.elevation, speed / profile.dx, step, count)
     roads = tuple(
         grid.road(offset / profile.dx, outputs[wheel - 2], slopes[wheel], jumps[wheel])
         for wheel, offset in enumerate((wheelbase, 0.0))
     )
-    _outputs(plan, roads, jumps, store)
+    _outputs(car, step, roads, jumps, store)
     times = np.arange(count, dtype=float)  # j * step, as float: the same numbers as
     times *= step  # step * arange(count), without its slow integer-to-float product
     frame = pd.DataFrame(
@@ -316,9 +315,8 @@ class _Plan(NamedTuple):
     modes: _Modes
     beta: np.ndarray  # V^-1 B of the road heights, modes x wheels
     modal_gains: np.ndarray  # outputs but the road x (Re G, Im G interleaved per mode)
-    road_gains: np.ndarray  # outputs but the road x (r, r' front and rear, knot jumps)
-    block: int  # output steps per block of the recursion and the products
-    powers: _Powers
+    road_gains: np.ndarray  # outputs but the road x (r front, rear, r' front, rear)
+    block: int  # output steps per block of the recursion and the products (at most)
 
 
 class _Powers(NamedTuple):
@@ -345,24 +343,16 @@ def _plan(car: HalfCar, step: float) -> _Plan:
     modal_gains = np.empty((rows, 2 * lam.size))
     modal_gains[:, 0::2] = kappa.real[:rows]
     modal_gains[:, 1::2] = -kappa.imag[:rows]
-    road_gains = np.empty((rows, 6))
-    road_gains[:, :4] = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real[
-        :rows
-    ]
-    # an output exactly on a knot sees the mean of both slopes, r' - jump / 2, where the
-    # product uses the slope after the knot: D_v (-jump / 2), used where every knot of
-    # the wheel is on an output (the jumps rows are zero otherwise, see _outputs)
-    road_gains[:, 4:] = -0.5 * d[:rows, 2:]
+    road_gains = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real
+    road_gains = np.ascontiguousarray(road_gains[:rows])
     block = max(1, _GEMM_WORK // modal_gains.size)
-    plan = _Plan(
-        model, modes, beta, modal_gains, road_gains, block, _recursion_powers(lam, step, block)
-    )
-    for table in (*plan.powers, *plan.model, *plan.modes, plan.modal_gains, plan.road_gains):
+    plan = _Plan(model, modes, beta, modal_gains, road_gains, block)
+    for table in (*plan.model, *plan.modes, plan.modal_gains, plan.road_gains):
         table.flags.writeable = False  # shared by every later call
     return plan
 
 
-def _outputs(plan: _Plan, roads, jumps, store) -> None:
+def _outputs(car: HalfCar, step: float, roads, jumps, store) -> None:
     """Fill the first rows of `store` with the outputs ``y(t_j)``, rows `OUTPUTS`, exact
     for the piecewise-linear road. Its last four rows already hold the road heights
     (front, rear: the last two outputs) and slopes after ``t_j`` (front, rear).
@@ -372,11 +362,13 @@ def _outputs(plan: _Plan, roads, jumps, store) -> None:
     recursion over the grid (`_Recursion`). Block by block (at most `_GEMM_WORK`
     multiply-adds per product, so that it runs on one thread and the work arrays stay in
     cache) the recursion leaves ``G`` time-major and contiguous (``Re G, Im G``
-    interleaved), and the outputs of the block are its product with an 11 x 8 gain
-    matrix, plus, for the outputs with a road term (displacements, body velocity), the
-    product of the road rows ``r, r'`` with their gains: no transposing copy and no
-    strided arithmetic, which cost more than the products.
+    interleaved), and the other outputs of the block are its product with an 11 x 8 gain
+    matrix plus the product of the road rows ``r, r'`` with an 11 x 4 one: no transposing
+    copy and no strided arithmetic, which cost more than the products. The car's part
+    of all this (modes, gains, the recursion's tables) comes from `_plan`, once per car
+    and step.
     """
+    plan = _plan(car, step)
     a, b = plan.model.A, plan.model.B[:, :2]
     lam, beta = plan.modes.lam, plan.beta
     initial = np.array([wheel.initial_height for wheel in roads])
@@ -395,13 +387,8 @@ def _outputs(plan: _Plan, roads, jumps, store) -> None:
     else:  # F = shared @ jumps as one real product: Re F, Im F interleaved = F time-major
         forcing, mix = None, np.ascontiguousarray(shared.T).view(float)
     block = min(plan.block, count)
-    recursion = _Recursion(plan.powers, block, lam**2 * constant)
+    recursion = _Recursion(_recursion_powers(car, step, block), block, lam**2 * constant)
     gains, road_gains = plan.modal_gains, plan.road_gains
-    if not all(wheel.on_grid for wheel in roads):  # the knot velocity term of a wheel
-        road_gains = road_gains.copy()  # whose knots are all on outputs only
-        for wheel, axle in enumerate(roads):
-            if not axle.on_grid:
-                road_gains[:, 4 + wheel] = 0.0
     partial = np.empty((rows, block))
     for j0 in range(0, count, block):
         j1 = min(j0 + block, count)
@@ -414,15 +401,22 @@ def _outputs(plan: _Plan, roads, jumps, store) -> None:
         np.matmul(gains, work.view(float).T, out=out[:, j0:j1])
         road_part = np.matmul(road_gains, road[:, j0:j1], out=partial[:, : j1 - j0])
         out[:, j0:j1] += road_part
-    _velocity_terms(store, plan.model.D[:, 2:], roads)
+    _velocity_terms(store[: len(OUTPUTS)], plan.model.D[:, 2:], roads, jumps)
 
 
-def _recursion_powers(lam: np.ndarray, step: float, block: int) -> _Powers:
+@functools.lru_cache(maxsize=16)
+def _recursion_powers(car: HalfCar, step: float, block: int) -> _Powers:
+    """The tables of `_Recursion` for blocks of `block` steps (their values depend on the
+    block: `_powers` factors by its square root)."""
+    lam = _plan(car, step).modes.lam
     scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
     rate = step * np.where(scaled, lam, 0.0)
-    return _Powers(
+    powers = _Powers(
         np.exp(lam * step), np.flatnonzero(~scaled), _powers(rate, block), _powers(-rate, block)
     )
+    for table in powers:
+        table.flags.writeable = False  # shared by every later call
+    return powers
 
 
 class _Recursion:
@@ -468,15 +462,16 @@ def _powers(rate: np.ndarray, count: int) -> np.ndarray:
     return (coarse[:, None, :] * fine[None, :, :]).reshape(-1, rate.size)[:count]
 
 
-def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads) -> None:
-    """Add ``D_v (v - r')`` at the outputs exactly on a knot of a wheel whose other knots
-    are not all on outputs (the product does the others): such an output sees the mean
-    of both slopes, ``v = r' - jump / 2``, where the product used the slope after it."""
+def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads, jumps: np.ndarray) -> None:
+    """Add ``D_v (v - r')``: an output exactly on a knot sees the mean of both slopes,
+    ``v = r' - jump / 2``, where the product used the slope after the knot."""
     for wheel, road in enumerate(roads):
-        if not road.half_steps.size:
-            continue
         for row in np.flatnonzero(gain[:, wheel]):
-            np.add.at(out[row], road.half_steps, -0.5 * gain[row, wheel] * road.half_jumps)
+            factor = -0.5 * gain[row, wheel]
+            if road.on_grid:
+                out[row] += factor * jumps[wheel]
+            if road.half_steps.size:
+                np.add.at(out[row], road.half_steps, factor * road.half_jumps)
 
 
 def _shared_gain(roads, lam: np.ndarray, beta: np.ndarray) -> np.ndarray | None:

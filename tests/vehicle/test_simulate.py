@@ -313,3 +313,22 @@ def test_bad_speed_or_step_is_an_error(kwargs, match):
     speed = arguments.pop("speed_kmh")
     with pytest.raises(rp.ProfileError, match=match):
         vehicle.simulate(vehicle.HalfCar(), bump_profile(), speed, **arguments)
+
+
+def test_a_car_simulated_again_after_another_car_gives_its_own_response_again():
+    # the modes and gains are kept per (car, step): another car in between, or an equal
+    # car built anew, must neither change nor be handed the first car's response; knots
+    # on the output grid (as above), where lsim's first-order hold is exact too
+    profile = random_profile(length=40.0, dx=0.02, seed=5, start=0.0)
+    car, other = vehicle.HalfCar(), vehicle.HalfCar(k1=60000.0)
+    first = vehicle.simulate(car, profile, 72)
+    between = vehicle.simulate(other, profile, 72)
+    again = vehicle.simulate(car, profile, 72)
+    np.testing.assert_array_equal(again.to_numpy(), first.to_numpy())
+    np.testing.assert_array_equal(
+        vehicle.simulate(vehicle.HalfCar(), profile, 72).to_numpy(), first.to_numpy()
+    )
+    expected = lsim_reference(other, profile, 72, between.index.to_numpy())
+    scale = np.abs(expected).max(axis=0)
+    np.testing.assert_allclose(between.to_numpy() / scale, expected / scale, atol=1e-8)
+    assert np.abs(between["body_acc_mps2"] - first["body_acc_mps2"]).max() > 1e-3
