@@ -6,6 +6,7 @@ closed form, all modal recursions as one rescaled cumulative sum, no loop over t
 
 from __future__ import annotations
 
+import functools
 import math
 from typing import Any, NamedTuple
 
@@ -185,11 +186,10 @@ def simulate(
     profile = tyre.road(profile)
     wheelbase = car.wheelbase
     step = _output_step(profile.dx / speed, dt)
-    model = car.state_space()
-    modes = _modes(model.A)
+    plan = _plan(car, step)
     # values per time step, the bound of the sample cap: kept as it was with a 12-row modal
     # basis (an over-estimate now: the outputs, two slope rows, the jumps and the index)
-    per_step = 2 * modes.lam.size + 4 + 2 + 2 * len(OUTPUTS) + 1
+    per_step = 2 * plan.modes.lam.size + 4 + 2 + 2 * len(OUTPUTS) + 1
     count = checks.sample_count(
         np.floor(max(profile.length - wheelbase, 0.0) / (speed * step) + _TOL) + 1,
         "dt" if dt is not None else "profile",
@@ -208,13 +208,13 @@ def simulate(
     # the road heights are the last two outputs, so the road is the last four rows
     store = np.empty((len(OUTPUTS) + 2, count))
     outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) :]
-    jumps = np.zeros((2, count))
+    jumps = np.empty((2, count))  # the slope changes per output (front, rear)
     grid = _Grid(profile.elevation, speed / profile.dx, step, count)
     roads = tuple(
         grid.road(offset / profile.dx, outputs[wheel - 2], slopes[wheel], jumps[wheel])
         for wheel, offset in enumerate((wheelbase, 0.0))
     )
-    _outputs(model, modes, roads, jumps, store, step)
+    _outputs(car, step, roads, jumps, store)
     times = np.arange(count, dtype=float)  # j * step, as float: the same numbers as
     times *= step  # step * arange(count), without its slow integer-to-float product
     frame = pd.DataFrame(
@@ -240,7 +240,8 @@ class _Grid:
 
     def road(self, first: float, height, slope, jumps: np.ndarray) -> _Road:
         """Fill the rows `height`, `slope` (after each output) and ``jumps`` (slope
-        changes per output) for the axle at fractional sample `first` at t = 0."""
+        changes per output, zero where there is none) for the axle at fractional
+        sample `first` at t = 0."""
         n = self.z.size
         start = min(int(math.floor(first + _TOL)), n - 2)
         if self.substeps is None:
@@ -277,7 +278,10 @@ class _Grid:
         offset = (start + 1 - first) * m
         j0 = min(math.ceil(offset - _TOL), count)
         number = max(0, min(z.size - 2 - start, -(-(count - j0) // m)))
+        if m > 1:
+            jumps[:] = 0.0
         jumps[j0 : j0 + number * m : m] = self.kinks[start : start + number]
+        jumps[:j0] = jumps[j0 + (number - 1) * m + 1 :] = 0.0
         slope[:j0] = self.slopes[start]
         end = min(j0 + number * m, count)
         following = self.slopes[start + 1 : start + 1 + number]
@@ -305,7 +309,51 @@ class _Grid:
         return _Road(0.0, 0.0, common, index, lag, jump)
 
 
-def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -> None:
+class _Plan(NamedTuple):
+    """What `simulate` needs of one car at one output step: computed once (`_plan`)."""
+
+    model: StateSpaceModel
+    modes: _Modes
+    beta: np.ndarray  # V^-1 B of the road heights, modes x wheels
+    modal_gains: np.ndarray  # outputs but the road x (Re G, Im G interleaved per mode)
+    road_gains: np.ndarray  # outputs but the road x (r front, rear, r' front, rear)
+    block: int  # output steps per block of the recursion and the products (at most)
+
+
+class _Powers(NamedTuple):
+    """The tables of `_Recursion` for one block length."""
+
+    poles: np.ndarray  # p = exp(lambda step)
+    direct: np.ndarray  # the modes that run through sosfilt
+    power: np.ndarray  # p^i, block x modes
+    inverse: np.ndarray  # p^-i
+
+
+@functools.lru_cache(maxsize=16)
+def _plan(car: HalfCar, step: float) -> _Plan:
+    """The car's modes, its output gains and the recursion's tables at `step`: a car is
+    immutable and simulated again and again (roads, speeds, tracks), and these cost as
+    much as a tenth of a 10 km simulation."""
+    model = car.state_space()
+    modes = _modes(model.A)
+    c, d = model.C, model.D
+    lam = modes.lam
+    beta = modes.rows @ model.B[:, :2]
+    kappa = (c @ modes.vectors) * (modes.weight / lam**2)
+    rows = len(OUTPUTS) - 2  # the road heights are outputs as they are
+    modal_gains = np.empty((rows, 2 * lam.size))
+    modal_gains[:, 0::2] = kappa.real[:rows]
+    modal_gains[:, 1::2] = -kappa.imag[:rows]
+    road_gains = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real
+    road_gains = np.ascontiguousarray(road_gains[:rows])
+    block = max(1, _GEMM_WORK // modal_gains.size)
+    plan = _Plan(model, modes, beta, modal_gains, road_gains, block)
+    for table in (*plan.model, *plan.modes, plan.modal_gains, plan.road_gains):
+        table.flags.writeable = False  # shared by every later call
+    return plan
+
+
+def _outputs(car: HalfCar, step: float, roads, jumps, store) -> None:
     """Fill the first rows of `store` with the outputs ``y(t_j)``, rows `OUTPUTS`, exact
     for the piecewise-linear road. Its last four rows already hold the road heights
     (front, rear: the last two outputs) and slopes after ``t_j`` (front, rear).
@@ -317,31 +365,21 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
     cache) the recursion leaves ``G`` time-major and contiguous (``Re G, Im G``
     interleaved), and the other outputs of the block are its product with an 11 x 8 gain
     matrix plus the product of the road rows ``r, r'`` with an 11 x 4 one: no transposing
-    copy and no strided arithmetic, which cost more than the products.
+    copy and no strided arithmetic, which cost more than the products. The car's part
+    of all this (modes, gains, the recursion's tables) comes from `_plan`, once per car
+    and step.
     """
-    a, b, c, d = model
-    b = b[:, :2]
-    lam = modes.lam
+    plan = _plan(car, step)
+    a, b = plan.model.A, plan.model.B[:, :2]
+    lam, beta = plan.modes.lam, plan.beta
     initial = np.array([wheel.initial_height for wheel in roads])
     # static equilibrium of the state equation: A x + B r = 0 (q = K^-1 K_r r, q' = 0)
     state0 = -np.linalg.solve(a, b @ initial)
-    beta = modes.rows @ b  # modes x wheels
     slope0 = np.array([wheel.initial_slope for wheel in roads])
-    constant = modes.rows @ state0 + beta @ initial / lam + beta @ slope0 / lam**2
-    kappa = (c @ modes.vectors) * (modes.weight / lam**2)
-    size = lam.size
-    # the product runs over Re G, Im G interleaved per mode (G time-major, viewed as
-    # reals), then over r (front, rear) and r' (front, rear), the last four rows of
-    # `store` (r' stands for the road velocity of D u too, corrected where an output is
-    # on a knot: _velocity_terms). The outputs r themselves are not part of it.
+    constant = plan.modes.rows @ state0 + beta @ initial / lam + beta @ slope0 / lam**2
     rows = len(OUTPUTS) - 2
-    modal_gains = np.empty((rows, 2 * size))
-    modal_gains[:, 0::2] = kappa.real[:rows]
-    modal_gains[:, 1::2] = -kappa.imag[:rows]
-    road_gains = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real
-    road_gains = np.ascontiguousarray(road_gains[:rows])
     road = store[rows:]
-    out = store[: len(OUTPUTS)]
+    out = store[:rows]
 
     count = jumps.shape[1]
     shared = _shared_gain(roads, lam, beta)
@@ -349,8 +387,9 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
         forcing, mix = _knot_forcing(roads, count, lam, beta), None
     else:  # F = shared @ jumps as one real product: Re F, Im F interleaved = F time-major
         forcing, mix = None, np.ascontiguousarray(shared.T).view(float)
-    block = min(max(1, _GEMM_WORK // modal_gains.size), count)  # steps per block
-    recursion = _Recursion(lam, step, block, lam**2 * constant)
+    block = min(plan.block, count)
+    recursion = _Recursion(_recursion_powers(car, step, block), block, lam**2 * constant)
+    gains, road_gains = plan.modal_gains, plan.road_gains
     partial = np.empty((rows, block))
     for j0 in range(0, count, block):
         j1 = min(j0 + block, count)
@@ -360,10 +399,25 @@ def _outputs(model: StateSpaceModel, modes: _Modes, roads, jumps, store, step) -
         else:
             work[...] = forcing[j0:j1]
         recursion.advance(work)
-        np.matmul(modal_gains, work.view(float).T, out=out[:rows, j0:j1])
+        np.matmul(gains, work.view(float).T, out=out[:, j0:j1])
         road_part = np.matmul(road_gains, road[:, j0:j1], out=partial[:, : j1 - j0])
-        out[:rows, j0:j1] += road_part
-    _velocity_terms(out, d[:, 2:], roads, jumps)
+        out[:, j0:j1] += road_part
+    _velocity_terms(store[: len(OUTPUTS)], plan.model.D[:, 2:], roads, jumps)
+
+
+@functools.lru_cache(maxsize=16)
+def _recursion_powers(car: HalfCar, step: float, block: int) -> _Powers:
+    """The tables of `_Recursion` for blocks of `block` steps (their values depend on the
+    block: `_powers` factors by its square root)."""
+    lam = _plan(car, step).modes.lam
+    scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
+    rate = step * np.where(scaled, lam, 0.0)
+    powers = _Powers(
+        np.exp(lam * step), np.flatnonzero(~scaled), _powers(rate, block), _powers(-rate, block)
+    )
+    for table in powers:
+        table.flags.writeable = False  # shared by every later call
+    return powers
 
 
 class _Recursion:
@@ -377,14 +431,10 @@ class _Recursion:
     `scipy.signal.sosfilt` instead.
     """
 
-    def __init__(self, lam: np.ndarray, step: float, block: int, start: np.ndarray) -> None:
-        self.block = block
-        self.poles = np.exp(lam * step)
-        scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
-        self.direct = np.flatnonzero(~scaled)
-        rate = step * np.where(scaled, lam, 0.0)
-        self.power, self.inverse = _powers(rate, block), _powers(-rate, block)
-        self.work = np.empty((block, lam.size), dtype=complex)
+    def __init__(self, powers: _Powers, block: int, start: np.ndarray) -> None:
+        self.poles, self.direct = powers.poles, powers.direct
+        self.power, self.inverse = powers.power, powers.inverse
+        self.work = np.empty((block, start.size), dtype=complex)
         self.carry = start.astype(complex)  # p G(j0 - 1); for j0 = 0 from the initial state
 
     def advance(self, work: np.ndarray) -> None:
