@@ -42,6 +42,7 @@ _EXPORTS = {
     "faulting": "roadprofile.smoothness.faulting",
     "survey": "roadprofile.survey.network",
     "exclude": "roadprofile.smoothness.exclusions",
+    "view": "roadprofile.app.view",
 }
 # public submodules, reached as attributes (rp.iso8608.fit, rp.plot.psd, ...) -> module
 _SUBMODULES = {

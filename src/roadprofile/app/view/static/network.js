@@ -1,0 +1,1 @@
+/* network overview: later */
