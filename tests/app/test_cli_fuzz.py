@@ -87,6 +87,7 @@ def _base(command: str, folder, paths) -> list[str]:
         "survey": ["survey", one, "--workers", "1", "-o", "-"],
         "faulting": ["faulting", one, "--window", "1"],  # at 0.25 m: 4 samples per line
         "grind": ["grind", one, "--threshold", "3 m/km"],
+        "view": ["view", one, "-o", "v.html"],
     }[command]
 
 

@@ -19,6 +19,7 @@ from roadprofile.app.cli import ride as ride_command
 from roadprofile.app.cli import smoothness as smoothness_command
 from roadprofile.app.cli import survey as survey_command
 from roadprofile.app.cli import synth as synth_command
+from roadprofile.app.cli import view as view_command
 from roadprofile.app.cli.lengths import DISTANCE, HEIGHT, SEGMENT, Length, length_help
 from roadprofile.app.cli.option_groups import (
     HelpFormatter,
@@ -426,4 +427,5 @@ def build_parser() -> argparse.ArgumentParser:
     survey.add_argument("--json", action="store_true", help="print the summary as JSON")
     survey.set_defaults(handler=survey_command.run)
     faulting_command.add_parser(sub)
+    view_command.add_parser(sub)
     return parser
