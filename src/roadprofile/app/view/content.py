@@ -27,13 +27,17 @@ from roadprofile.unitsystem import (
     M_PER_KM_PER_IN_PER_MI,
 )
 
-__all__ = ["MAX_RAW_SAMPLES", "band_limits", "display_units", "profile_content"]
+__all__ = ["MAX_RAW_SAMPLES", "STRETCH_KINDS", "band_limits", "display_units", "profile_content"]
 
 #: The most samples (all series of a view together) the page holds one by one. A 100 km
 #: survey of two tracks at 0.25 m is 800,000; beyond this cap the view keeps only the
 #: min/max pyramid (its finest level is still at most `FIRST_BIN` samples a bin) and says
 #: that it is decimated, so that a 1,000 km file never freezes the browser.
 MAX_RAW_SAMPLES = 2_000_000
+
+#: The resolution the continuous IRI is packed at [m/km] (uint16: up to 655 m/km, beyond
+#: any road's), as fine as the 0.01 m/km the readout shows.
+CONTINUOUS_STEP_M_PER_KM = 0.01
 
 _COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b")
 #: The condition bands' colours, best first (as the report's tables colour them).
@@ -117,32 +121,33 @@ def _continuous(name: str, profile: Profile, base_length: float) -> tuple[str, P
     return name, Profile(ciri.to_numpy(), float(x[1] - x[0]), start=float(x[0]))
 
 
-def _stretches(name: str, track, profile: Profile) -> list[dict]:
-    """The shaded stretches of one track, in order along the road."""
-    found = []
-    for row in track.localized.itertuples():
-        found.append(
-            {
-                "kind": "localized", "track": name, "start": float(row.start_m),
-                "end": float(row.end_m), "peak_iri_m_per_km": float(row.peak_iri_m_per_km),
-            }
-        )
-    for row in track.profile_index.bumps.itertuples():
-        found.append(
-            {
-                "kind": "bump", "track": name, "start": float(row.start_m),
-                "end": float(row.end_m), "height_m": float(row.height_m),
-            }
-        )
-    for start, end in profile.meta.get("gaps") or ():
-        found.append({"kind": "gap", "track": name, "start": float(start), "end": float(end)})
-    for start, end, reason in profile.meta.get("exclusions") or ():
-        found.append(
-            {
-                "kind": "exclusion", "track": name, "start": float(start), "end": float(end),
-                "reason": str(reason),
-            }
-        )
+#: The kinds of shaded stretches, in the order their codes number them in the page data.
+STRETCH_KINDS = ("localized", "bump", "gap", "exclusion")
+
+
+def _stretches(track_index: int, track, profile: Profile) -> list[list]:
+    """The shaded stretches of one track as compact rows ``[kind code, track index, start
+    [m], end [m], detail]``: the detail is the peak continuous IRI [m/km] of localized
+    roughness, the height [m] of a must-grind bump, nothing for a filled gap, and the
+    reason of an exclusion. Distances are rounded to 0.1 mm (the page draws and lists them)."""
+
+    def row(kind, start, end, detail=None):
+        code = STRETCH_KINDS.index(kind)
+        return [code, track_index, round(float(start), 4), round(float(end), 4), detail]
+
+    found = [
+        row("localized", r.start_m, r.end_m, round(float(r.peak_iri_m_per_km), 4))
+        for r in track.localized.itertuples()
+    ]
+    found += [
+        row("bump", r.start_m, r.end_m, round(float(r.height_m), 7))
+        for r in track.profile_index.bumps.itertuples()
+    ]
+    found += [row("gap", start, end) for start, end in profile.meta.get("gaps") or ()]
+    found += [
+        row("exclusion", start, end, str(reason))
+        for start, end, reason in profile.meta.get("exclusions") or ()
+    ]
     return found
 
 
@@ -212,13 +217,13 @@ def profile_content(
             if found is not None:
                 continuous.append(found)
             segments.append(_segments(name, track))
-            stretches += _stretches(name, track, track.profile)
+            stretches += _stretches(len(elevation) - 1, track, track.profile)
     samples = sum(p.elevation.size for _, p in elevation) + sum(
         p.elevation.size for _, p in continuous
     )
     raw = samples <= MAX_RAW_SAMPLES
     names = [name for name, _ in elevation]
-    stretches.sort(key=lambda s: (s["start"], s["end"], s["kind"]))
+    stretches.sort(key=lambda s: (s[2], s[3], s[0]))
     return {
         "kind": "profile",
         "title": title,
@@ -228,7 +233,10 @@ def profile_content(
             {"name": name, "colour": _COLOURS[i % len(_COLOURS)]} for i, name in enumerate(names)
         ],
         "elevation": [pack_grid(grid, raw=raw) for grid, _ in _grids(elevation)],
-        "continuous": [pack_grid(grid, raw=raw) for grid, _ in _grids(continuous)],
+        "continuous": [
+            pack_grid(grid, raw=raw, scale=CONTINUOUS_STEP_M_PER_KM)
+            for grid, _ in _grids(continuous)
+        ],
         "segments": segments,
         "segment_length_m": float(segment_length),
         "base_length_m": float(base_length),
@@ -236,6 +244,7 @@ def profile_content(
         "threshold": str(threshold),
         "bands": band_limits(),
         "bands_source": IRI_BANDS_SOURCE,
+        "stretch_kinds": list(STRETCH_KINDS),
         "stretches": stretches,
         "samples": int(samples),
         "decimated": None

@@ -23,7 +23,9 @@ __all__ = [
     "LEVEL_FACTOR",
     "MIN_LEVEL_BINS",
     "Grid",
+    "UINT16_NONE",
     "b64_float32",
+    "b64_uint16",
     "b64_uint32",
     "pack_grid",
 ]
@@ -40,6 +42,20 @@ MIN_LEVEL_BINS = 4096
 def b64_float32(values) -> str:
     """`values` as little-endian float32, base64 (NaN stays NaN: a gap in the line)."""
     return base64.b64encode(np.asarray(values, dtype="<f4").tobytes()).decode("ascii")
+
+
+#: The code of "no value" in a series packed as scaled uint16.
+UINT16_NONE = 65535
+
+
+def b64_uint16(values, scale: float) -> str:
+    """`values` >= 0 as little-endian uint16 multiples of `scale` (rounded, at most
+    ``65534 * scale``); NaN as `UINT16_NONE`."""
+    values = np.asarray(values, dtype=np.float64)
+    codes = np.where(
+        np.isfinite(values), np.clip(np.rint(values / scale), 0, UINT16_NONE - 1), UINT16_NONE
+    )
+    return base64.b64encode(codes.astype("<u2").tobytes()).decode("ascii")
 
 
 def b64_uint32(values) -> str:
@@ -83,14 +99,17 @@ def _level(grid: Grid, bin_samples: int) -> np.ndarray:
     return np.flatnonzero(keep)
 
 
-def pack_grid(grid: Grid, *, raw: bool = True) -> dict:
+def pack_grid(grid: Grid, *, raw: bool = True, scale: float | None = None) -> dict:
     """The page's form of `grid`: its placement, the raw samples (unless not `raw`: a view
     too long to hold them, then decimated) and the levels of the pyramid.
+
+    Values are float32 after taking off each series' mean; with `scale`, values >= 0 (the
+    continuous IRI) are uint16 multiples of `scale` instead, half the size.
 
     Returns
     -------
     dict
-        ``start``, ``dx``, ``n``, ``names``, ``offsets`` (each series' mean [m], taken off
+        ``start``, ``dx``, ``n``, ``names``, ``scale`` (None: float32), ``offsets`` (each series' mean [m], taken off
         before float32 so that the resolution is of the road's texture, not of its
         altitude), ``raw`` (base64 float32 per series, or None), ``levels`` (a list of
         ``{"bin": samples per bin, "idx": base64 uint32, "y": [base64 float32 per series]}``,
@@ -99,8 +118,12 @@ def pack_grid(grid: Grid, *, raw: bool = True) -> dict:
     offsets = []
     for values in grid.values:
         finite = values[np.isfinite(values)]
-        offsets.append(float(np.mean(finite)) if finite.size else 0.0)
+        offsets.append(float(np.mean(finite)) if finite.size and scale is None else 0.0)
     shifted = [v - o for v, o in zip(grid.values, offsets, strict=True)]
+
+    def encode(values):
+        return b64_float32(values) if scale is None else b64_uint16(values, scale)
+
     levels = []
     bin_samples = FIRST_BIN
     while grid.n >= POINTS_PER_COLUMN * bin_samples:
@@ -109,7 +132,7 @@ def pack_grid(grid: Grid, *, raw: bool = True) -> dict:
             {
                 "bin": bin_samples,
                 "idx": b64_uint32(idx),
-                "y": [b64_float32(v[idx]) for v in shifted],
+                "y": [encode(v[idx]) for v in shifted],
             }
         )
         if grid.n // bin_samples <= MIN_LEVEL_BINS:
@@ -120,7 +143,8 @@ def pack_grid(grid: Grid, *, raw: bool = True) -> dict:
         "dx": float(grid.dx),
         "n": grid.n,
         "names": list(grid.names),
+        "scale": scale,
         "offsets": offsets,
-        "raw": [b64_float32(v) for v in shifted] if raw else None,
+        "raw": [encode(v) for v in shifted] if raw else None,
         "levels": levels,
     }

@@ -4,11 +4,13 @@
  * (textContent), never as markup. */
 (function () {
   "use strict";
-  const D = JSON.parse(document.getElementById("rp-data").textContent);
+  const holder = document.getElementById("rp-data");
+  const D = JSON.parse(holder.textContent);
   if (D.kind !== "profile") return;
+  holder.remove();  // eleven megabytes of text the page no longer needs
   const U = D.units;
   const XF = U.distance_factor;
-  const api = (window.rpView = { ready: false, redraws: [], lastRedrawMs: null });
+  const api = (window.rpView = { ready: false, redraws: [], lastRedrawMs: null, marks: { parsed: performance.now() } });
 
   // -- small helpers ------------------------------------------------------------------------
   function el(tag, attrs, text) {
@@ -24,6 +26,11 @@
     return a.buffer;
   }
   const f32 = (b) => new Float32Array(bytes(b));
+  function scaled(b, step) {  // uint16 multiples of step; 65535: no value
+    const c = new Uint16Array(bytes(b)), out = new Float32Array(c.length);
+    for (let i = 0; i < c.length; i++) out[i] = c[i] === 65535 ? NaN : c[i] * step;
+    return out;
+  }
   const u32 = (b) => new Uint32Array(bytes(b));
   function lowerBound(a, v) {
     let lo = 0, hi = a.length;
@@ -37,10 +44,11 @@
   const dist = (m) => fmt(m * XF, XF === 1 ? 2 : 2) + " " + U.distance;
 
   function decode(g) {
+    const y = g.scale ? (b) => scaled(b, g.scale) : f32;
     return {
       start: g.start, dx: g.dx, n: g.n, names: g.names, offsets: g.offsets,
-      raw: g.raw ? g.raw.map(f32) : null,
-      levels: g.levels.map((l) => ({ bin: l.bin, idx: u32(l.idx), y: l.y.map(f32) })),
+      raw: g.raw ? g.raw.map(y) : null,
+      levels: g.levels.map((l) => ({ bin: l.bin, idx: u32(l.idx), y: l.y.map(y) })),
     };
   }
   const colour = {};
@@ -48,6 +56,13 @@
   const elevation = D.elevation.map(decode);
   const continuous = D.continuous.map(decode);
   const segments = D.segments;
+  api.marks.decoded = performance.now();
+  // the stretches, from their compact rows [kind code, track index, start, end, detail]
+  const stretches = D.stretches.map((r) => ({
+    kind: D.stretch_kinds[r[0]], track: D.series[r[1]].name, start: r[2], end: r[3], detail: r[4],
+  }));
+  let longest = 0;
+  for (const s of stretches) longest = Math.max(longest, s.end - s.start);
   let lo = Infinity, hi = -Infinity;
   for (const g of elevation) {
     lo = Math.min(lo, g.start);
@@ -151,22 +166,36 @@
   // -- uPlot panels ---------------------------------------------------------------------------
   const plots = [];
   const AXIS = 72;
+  // a generic family: looking up system-ui's fallbacks costs the first frame a lot
+  const FONT = "12px sans-serif", LABEL_FONT = "bold 12px sans-serif";
   function width() { return Math.max(300, panelsDiv.clientWidth - 4); }
   let cursorX = null;
   let panning = null;
 
+  const SHADES = { localized: "rgba(255,152,0,0.28)", bump: "rgba(198,40,40,0.35)", gap: "rgba(110,110,110,0.30)", exclusion: "rgba(33,150,243,0.22)" };
   function shade(u) {
+    // one path per kind, over the stretches in range only (sorted by start)
     if (S.panels.has("stretches")) return;
-    const ctx = u.ctx, top = u.bbox.top, h = u.bbox.height;
-    const colours = { localized: "rgba(255,152,0,0.28)", bump: "rgba(198,40,40,0.35)", gap: "rgba(110,110,110,0.30)", exclusion: "rgba(33,150,243,0.22)" };
-    ctx.save();
-    for (const s of D.stretches) {
-      if (S.hidden.has(s.track) || s.end < S.x0 || s.start > S.x1) continue;
+    const top = u.bbox.top, h = u.bbox.height, paths = {};
+    let i = Math.max(0, lowerBoundBy(stretches, S.x0 - longest));
+    for (; i < stretches.length && stretches[i].start <= S.x1; i++) {
+      const s = stretches[i];
+      if (S.hidden.has(s.track) || s.end < S.x0) continue;
       const a = u.valToPos(s.start * XF, "x", true), b = u.valToPos(s.end * XF, "x", true);
-      ctx.fillStyle = colours[s.kind];
-      ctx.fillRect(a, top, Math.max(b - a, 1), h);
+      (paths[s.kind] || (paths[s.kind] = new Path2D())).rect(a, top, Math.max(b - a, 1), h);
     }
+    const ctx = u.ctx;
+    ctx.save();
+    for (const k in paths) { ctx.fillStyle = SHADES[k]; ctx.fill(paths[k]); }
     ctx.restore();
+  }
+  function lowerBoundBy(a, v) {
+    let lo = 0, hi = a.length;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (a[mid].start < v) lo = mid + 1; else hi = mid;
+    }
+    return lo;
   }
   function hooks(extra) {
     return Object.assign({
@@ -201,8 +230,8 @@
         points: { show: false },
       },
       axes: [
-        { label: "distance [" + U.distance + "]", size: 40 },
-        { label: ylabel, size: AXIS },
+        { label: "distance [" + U.distance + "]", size: 40, font: FONT, labelFont: LABEL_FONT },
+        { label: ylabel, size: AXIS, font: FONT, labelFont: LABEL_FONT },
       ],
       series: [{}].concat(series),
       hooks: hooks(extraHooks),
@@ -275,23 +304,44 @@
     return D.bands[D.bands.length - 1];
   }
   function drawBars(u) {
+    // one path per colour and one outline per track: a canvas call per bar is slow
     const ctx = u.ctx, shown = segments.filter((s) => !S.hidden.has(s.track));
     const k = shown.length || 1;
     const y0 = u.valToPos(0, "y", true);
+    const fills = {};
     ctx.save();
     shown.forEach((s, j) => {
+      const outline = new Path2D();
       for (let i = 0; i < s.start.length; i++) {
         if (s.end[i] < S.x0 || s.start[i] > S.x1 || !isFinite(s.iri[i])) continue;
         const a = u.valToPos(s.start[i] * XF, "x", true), b = u.valToPos(s.end[i] * XF, "x", true);
         const w = (b - a) / k;
         const y = u.valToPos(s.iri[i] * U.iri_factor, "y", true);
-        ctx.fillStyle = bandOf(s.iri[i]).colour;
-        ctx.globalAlpha = s.excluded && s.excluded[i] ? 0.3 : 0.85;
-        ctx.fillRect(a + j * w, y, Math.max(w - 1, 1), y0 - y);
-        ctx.globalAlpha = 1; ctx.strokeStyle = colour[s.track]; ctx.lineWidth = 1;
-        ctx.strokeRect(a + j * w, y, Math.max(w - 1, 1), y0 - y);
+        const key = bandOf(s.iri[i]).colour + (s.excluded && s.excluded[i] ? "|0.3" : "|0.85");
+        const path = fills[key] || (fills[key] = new Path2D());
+        path.rect(a + j * w, y, Math.max(w - 1, 1), y0 - y);
+        if (w > 3) outline.rect(a + j * w, y, Math.max(w - 1, 1), y0 - y);
       }
+      for (const key in fills) {
+        const [c, alpha] = key.split("|");
+        ctx.globalAlpha = +alpha;
+        ctx.fillStyle = c;
+        ctx.fill(fills[key]);
+        delete fills[key];
+      }
+      ctx.globalAlpha = 1;
+      ctx.strokeStyle = colour[s.track];
+      ctx.lineWidth = 1;
+      ctx.stroke(outline);
     });
+    // the bands' limits
+    ctx.setLineDash([2, 3]);
+    for (const b of D.bands) {
+      if (b.upper_m_per_km === null) continue;
+      const y = u.valToPos(b.upper_m_per_km * U.iri_factor, "y", true);
+      ctx.strokeStyle = b.colour;
+      ctx.beginPath(); ctx.moveTo(u.bbox.left, y); ctx.lineTo(u.bbox.left + u.bbox.width, y); ctx.stroke();
+    }
     ctx.restore();
   }
   let iriPlot = null;
@@ -371,48 +421,56 @@
       }
       row.append(el("td", { class: "track", style: "color:" + s.colour }, s.name),
         el("td", { class: "elevation" }, fmt(z, U.elevation_factor === 1000 ? 2 : 3)),
-        el("td", { class: "iri" }, iri), el("td", { class: "continuous" }, fmt(c, U.iri_digits)));
+        el("td", { class: "iri" }, iri), el("td", { class: "continuous" }, fmt(c, U.iri_digits - 1)));
       readout.append(row);
     }
   }
 
   // -- the list of stretches --------------------------------------------------------------------
   const KINDS = { localized: "localized roughness", bump: "must-grind bump", gap: "filled gap", exclusion: "excluded" };
-  side.append(el("h2", {}, "Stretches (" + D.stretches.length + ")"));
-  const list = el("table", { class: "stretches", id: "rp-stretches" });
-  const hr = el("tr");
-  for (const t of ["kind", "track", "start [" + U.distance + "]", "end [" + U.distance + "]", "detail"]) hr.append(el("th", {}, t));
-  list.append(hr);
-  D.stretches.slice(0, 5000).forEach((s, i) => {
-    const row = el("tr", { class: "stretch " + s.kind, "data-index": i, tabindex: 0 });
-    let detail = "";
-    if (s.kind === "localized") detail = "peak " + fmt(s.peak_iri_m_per_km * U.iri_factor, U.iri_digits) + " " + U.iri;
-    else if (s.kind === "bump") detail = "height " + fmt(s.height_m * U.elevation_factor, 2) + " " + U.elevation;
-    else if (s.kind === "exclusion") detail = s.reason;
-    row.append(el("td", {}, KINDS[s.kind]), el("td", {}, s.track), el("td", {}, fmt(s.start * XF, 2)),
-      el("td", {}, fmt(s.end * XF, 2)), el("td", {}, detail));
-    const go = () => {
-      const pad = Math.max((s.end - s.start) * 0.5, 5 * finestDx, 1);
-      setRange(s.start - pad, s.end + pad);
-    };
-    row.addEventListener("click", go);
-    row.addEventListener("keydown", (e) => { if (e.key === "Enter") go(); });
-    list.append(row);
-  });
-  if (D.stretches.length > 5000) side.append(el("p", {}, "the first 5000 are listed"));
-  side.append(list);
+  const LIST_MAX = 2000;
+  // built after the first frame: a long table's layout would delay it
+  function listStretches() {
+    side.append(el("h2", {}, "Stretches (" + stretches.length + ")"));
+    const list = el("table", { class: "stretches", id: "rp-stretches" });
+    const hr = el("tr");
+    for (const t of ["kind", "track", "start [" + U.distance + "]", "end [" + U.distance + "]", "detail"]) hr.append(el("th", {}, t));
+    list.append(hr);
+    stretches.slice(0, LIST_MAX).forEach((s, i) => {
+      const row = el("tr", { class: "stretch " + s.kind, "data-index": i, tabindex: 0 });
+      let detail = "";
+      if (s.kind === "localized") detail = "peak " + fmt(s.detail * U.iri_factor, U.iri_digits) + " " + U.iri;
+      else if (s.kind === "bump") detail = "height " + fmt(s.detail * U.elevation_factor, 2) + " " + U.elevation;
+      else if (s.kind === "exclusion") detail = s.detail;
+      row.append(el("td", {}, KINDS[s.kind]), el("td", {}, s.track), el("td", {}, fmt(s.start * XF, 2)),
+        el("td", {}, fmt(s.end * XF, 2)), el("td", {}, detail));
+      const go = () => {
+        const pad = Math.max((s.end - s.start) * 0.5, 5 * finestDx, 1);
+        setRange(s.start - pad, s.end + pad);
+      };
+      row.addEventListener("click", go);
+      row.addEventListener("keydown", (e) => { if (e.key === "Enter") go(); });
+      list.append(row);
+    });
+    if (stretches.length > LIST_MAX) side.append(el("p", {}, "the first LIST_MAX are listed"));
+    side.append(list);
+  }
 
   // -- drawing ------------------------------------------------------------------------------------
   function redraw() {
     const t0 = performance.now();
     const w = width();
+    api.panelMs = [];
+    if (!api.firstRedraw) api.firstRedraw = api.panelMs;
     for (const p of all) {
+      const tp = performance.now();
       if (p.box.style.display === "none") continue;
       if (p.u.width !== w) p.u.setSize({ width: w, height: p.u.height });
       p.u.batch(() => {
         if (p.grid) p.u.setData(slice(p.grid, S.x0, S.x1, w - AXIS), false);
         p.u.setScale("x", { min: S.x0 * XF, max: S.x1 * XF });
       });
+      api.panelMs.push(performance.now() - tp);
     }
     const ms = performance.now() - t0;
     api.lastRedrawMs = ms;
@@ -438,12 +496,16 @@
   window.addEventListener("resize", () => redraw());
   window.addEventListener("hashchange", () => { readHash(); applyVisibility(); redraw(); });
 
+  api.marks.built = performance.now();
   readHash();
   applyVisibility();
   setRange(S.x0, S.x1);
   requestAnimationFrame(() => {
     api.firstFrameMs = performance.now();
-    api.ready = true;
-    document.body.dataset.ready = "1";
+    setTimeout(() => {
+      listStretches();
+      api.ready = true;
+      document.body.dataset.ready = "1";
+    }, 0);
   });
 })();
