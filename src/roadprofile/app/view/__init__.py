@@ -42,10 +42,7 @@ def _entries(sources, read_options: Mapping) -> list:
         raise ProfileError("sources: expected at least one profile", parameter="sources")
     paths = [label for label, _ in found]
     labels = pass_labels(paths) if len(found) > 1 else paths
-    return [
-        (label, source, tracks)
-        for label, (source, tracks) in zip(labels, found, strict=True)
-    ]
+    return [(label, source, tracks) for label, (source, tracks) in zip(labels, found, strict=True)]
 
 
 def _write(html: str, path) -> Path:

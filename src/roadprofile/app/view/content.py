@@ -18,8 +18,9 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from roadprofile.app.conditions import IRI_BANDS, IRI_BANDS_SOURCE
-from roadprofile.app.view.pack import FIRST_BIN, Grid, pack_grid
-from roadprofile.profile import Profile
+from roadprofile.app.view.pack import FIRST_BIN, LEVEL_FACTOR, Grid, pack_grid
+from roadprofile.decimation import POINTS_PER_COLUMN
+from roadprofile.profile import Profile, ProfileError
 from roadprofile.unitsystem import (
     FT_PER_M,
     IN_PER_M,
@@ -27,17 +28,31 @@ from roadprofile.unitsystem import (
     M_PER_KM_PER_IN_PER_MI,
 )
 
-__all__ = ["MAX_RAW_SAMPLES", "STRETCH_KINDS", "band_limits", "display_units", "profile_content"]
+__all__ = [
+    "MAX_RAW_SAMPLES",
+    "MAX_VIEW_SAMPLES",
+    "STRETCH_KINDS",
+    "finest_bin",
+    "band_limits",
+    "display_units",
+    "profile_content",
+]
 
-#: The most samples (all series of a view together) the page holds one by one. A 100 km
-#: survey of two tracks at 0.25 m is 800,000; beyond this cap the view keeps only the
-#: min/max pyramid (its finest level is still at most `FIRST_BIN` samples a bin) and says
-#: that it is decimated, so that a 1,000 km file never freezes the browser.
+#: The most samples (all series of a view together: elevations and continuous IRI) the page
+#: holds one by one. A 100 km survey of two tracks at 0.25 m is 1.6 million (800,000
+#: elevations and as many continuous IRIs); beyond this cap the view keeps only the min/max
+#: pyramid (from the level of `finest_bin`) and says that it is decimated.
 MAX_RAW_SAMPLES = 2_000_000
 
 #: The resolution the continuous IRI is packed at [m/km] (uint16: up to 655 m/km, beyond
 #: any road's), as fine as the 0.01 m/km the readout shows.
 CONTINUOUS_STEP_M_PER_KM = 0.01
+
+#: The most elevation samples one view takes (all tracks together): 500 km of one track at
+#: 0.25 m. Beyond, a ProfileError says so at once, before any statistic is computed (view a
+#: part, or survey the run and view its table): the statistics of 1,000 km take minutes,
+#: and their stretches alone would make the page too heavy to open.
+MAX_VIEW_SAMPLES = 2_000_000
 
 _COLOURS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#ff7f0e", "#17becf", "#8c564b")
 #: The condition bands' colours, best first (as the report's tables colour them).
@@ -49,15 +64,23 @@ def display_units(system: str) -> dict:
     if system == "us":
         return {
             "system": "us",
-            "distance": "ft", "distance_factor": FT_PER_M,
-            "elevation": "in", "elevation_factor": IN_PER_M,
-            "iri": "in/mi", "iri_factor": IN_PER_MI_PER_M_PER_KM, "iri_digits": 1,
+            "distance": "ft",
+            "distance_factor": FT_PER_M,
+            "elevation": "in",
+            "elevation_factor": IN_PER_M,
+            "iri": "in/mi",
+            "iri_factor": IN_PER_MI_PER_M_PER_KM,
+            "iri_digits": 1,
         }
     return {
         "system": "si",
-        "distance": "m", "distance_factor": 1.0,
-        "elevation": "mm", "elevation_factor": 1000.0,
-        "iri": "m/km", "iri_factor": 1.0, "iri_digits": 3,
+        "distance": "m",
+        "distance_factor": 1.0,
+        "elevation": "mm",
+        "elevation_factor": 1000.0,
+        "iri": "m/km",
+        "iri_factor": 1.0,
+        "iri_digits": 3,
     }
 
 
@@ -82,10 +105,7 @@ def _grids(series: list[tuple[str, Profile]]) -> list[tuple[Grid, list[str]]]:
         for group in groups:
             first = group[0][1]
             steps = (profile.start - first.start) / first.dx
-            if (
-                abs(profile.dx - first.dx) <= 1e-9 * first.dx
-                and abs(steps - round(steps)) <= 1e-6
-            ):
+            if abs(profile.dx - first.dx) <= 1e-9 * first.dx and abs(steps - round(steps)) <= 1e-6:
                 group.append((name, profile))
                 break
         else:
@@ -109,7 +129,6 @@ def _grids(series: list[tuple[str, Profile]]) -> list[tuple[Grid, list[str]]]:
 def _continuous(name: str, profile: Profile, base_length: float) -> tuple[str, Profile] | None:
     """The continuous IRI of a track as a regularly sampled series (None: too short)."""
     import roadprofile as rp
-    from roadprofile.profile import ProfileError
 
     try:
         ciri = rp.iri_continuous(profile, base_length=base_length)
@@ -123,6 +142,19 @@ def _continuous(name: str, profile: Profile, base_length: float) -> tuple[str, P
 
 #: The kinds of shaded stretches, in the order their codes number them in the page data.
 STRETCH_KINDS = ("localized", "bump", "gap", "exclusion")
+
+
+def finest_bin(samples: int) -> int:
+    """The bins of the finest level of a decimated view of `samples` samples: the smallest
+    `FIRST_BIN` times a power of `LEVEL_FACTOR` whose level keeps at most a quarter of
+    `MAX_RAW_SAMPLES` points (at most `POINTS_PER_COLUMN` per bin); `FIRST_BIN` when the
+    samples are held one by one."""
+    bin_samples = FIRST_BIN
+    if samples <= MAX_RAW_SAMPLES:
+        return bin_samples
+    while POINTS_PER_COLUMN * samples / bin_samples > MAX_RAW_SAMPLES / 4:
+        bin_samples *= LEVEL_FACTOR
+    return bin_samples
 
 
 def _stretches(track_index: int, track, profile: Profile) -> list[list]:
@@ -199,6 +231,14 @@ def profile_content(
     from roadprofile.app.smoothness import smoothness
     from roadprofile.smoothness.continuous import parse_threshold
 
+    total = sum(p.elevation.size for _, _, tracks in files for p in tracks.values())
+    if total > MAX_VIEW_SAMPLES:
+        raise ProfileError(
+            f"sources: {total:,} samples are more than the {MAX_VIEW_SAMPLES:,} one view "
+            "takes; view a part (Profile.segment) or survey the run (roadprofile survey) and "
+            "view its table",
+            parameter="sources",
+        )
     several = len(files) > 1
     elevation, continuous, segments, stretches, sources = [], [], [], [], []
     for k, (label, source, tracks) in enumerate(files):
@@ -222,6 +262,7 @@ def profile_content(
         p.elevation.size for _, p in continuous
     )
     raw = samples <= MAX_RAW_SAMPLES
+    finest = finest_bin(samples)
     names = [name for name, _ in elevation]
     stretches.sort(key=lambda s: (s[2], s[3], s[0]))
     return {
@@ -232,9 +273,9 @@ def profile_content(
         "series": [
             {"name": name, "colour": _COLOURS[i % len(_COLOURS)]} for i, name in enumerate(names)
         ],
-        "elevation": [pack_grid(grid, raw=raw) for grid, _ in _grids(elevation)],
+        "elevation": [pack_grid(grid, raw=raw, min_bin=finest) for grid, _ in _grids(elevation)],
         "continuous": [
-            pack_grid(grid, raw=raw, scale=CONTINUOUS_STEP_M_PER_KM)
+            pack_grid(grid, raw=raw, scale=CONTINUOUS_STEP_M_PER_KM, min_bin=finest)
             for grid, _ in _grids(continuous)
         ],
         "segments": segments,
@@ -251,7 +292,7 @@ def profile_content(
         if raw
         else (
             f"decimated: {samples:,} samples are more than the {MAX_RAW_SAMPLES:,} this view "
-            "holds one by one; the finest detail is the min/max of bins of "
-            f"{FIRST_BIN} samples"
+            f"holds one by one; the finest detail drawn is the min/max of bins of {finest} "
+            "samples"
         ),
     }

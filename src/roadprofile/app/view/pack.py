@@ -99,17 +99,21 @@ def _level(grid: Grid, bin_samples: int) -> np.ndarray:
     return np.flatnonzero(keep)
 
 
-def pack_grid(grid: Grid, *, raw: bool = True, scale: float | None = None) -> dict:
+def pack_grid(
+    grid: Grid, *, raw: bool = True, scale: float | None = None, min_bin: int = FIRST_BIN
+) -> dict:
     """The page's form of `grid`: its placement, the raw samples (unless not `raw`: a view
     too long to hold them, then decimated) and the levels of the pyramid.
 
     Values are float32 after taking off each series' mean; with `scale`, values >= 0 (the
-    continuous IRI) are uint16 multiples of `scale` instead, half the size.
+    continuous IRI) are uint16 multiples of `scale` instead, half the size. `min_bin`: the
+    finest level's bins (a power of `LEVEL_FACTOR` times `FIRST_BIN`), for a decimated view.
 
     Returns
     -------
     dict
-        ``start``, ``dx``, ``n``, ``names``, ``scale`` (None: float32), ``offsets`` (each series' mean [m], taken off
+        ``start``, ``dx``, ``n``, ``names``, ``scale`` (None: float32), ``offsets`` (each
+        series' mean [m], taken off
         before float32 so that the resolution is of the road's texture, not of its
         altitude), ``raw`` (base64 float32 per series, or None), ``levels`` (a list of
         ``{"bin": samples per bin, "idx": base64 uint32, "y": [base64 float32 per series]}``,
@@ -126,6 +130,8 @@ def pack_grid(grid: Grid, *, raw: bool = True, scale: float | None = None) -> di
 
     levels = []
     bin_samples = FIRST_BIN
+    while bin_samples < min_bin:
+        bin_samples *= LEVEL_FACTOR
     while grid.n >= POINTS_PER_COLUMN * bin_samples:
         idx = _level(grid, bin_samples)
         levels.append(

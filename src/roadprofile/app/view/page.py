@@ -37,9 +37,12 @@ def asset(name: str) -> str:
 
 def uplot_version() -> str:
     """The version of the vendored uPlot (``vendor/uplot/VERSION``)."""
-    return resources.files("roadprofile.app.view").joinpath("vendor/uplot/VERSION").read_text(
-        encoding="utf-8"
-    ).strip()
+    return (
+        resources.files("roadprofile.app.view")
+        .joinpath("vendor/uplot/VERSION")
+        .read_text(encoding="utf-8")
+        .strip()
+    )
 
 
 def render(data: dict, *, subtitle: str = "") -> str:
