@@ -82,6 +82,7 @@
     for (const n of (p.get("hide") || "").split("|")) if (n) S.hidden.add(n);
     for (const n of (p.get("off") || "").split(",")) if (n) S.panels.add(n);
   }
+  readHash();
   let hashTimer = null;
   function writeHash() {
     clearTimeout(hashTimer);
@@ -100,27 +101,31 @@
     const i1 = Math.min(g.n - 1, Math.ceil((x1 - g.start) / g.dx) + 1);
     const m = i1 - i0 + 1;
     let level = null;
-    // the widest bins that still give two bins per pixel column (as roadprofile.decimation)
-    for (const l of g.levels) if (m / l.bin >= 2 * width) level = l;
+    // the widest bins that still give a bin per pixel column: each keeps its first, lowest,
+    // highest and last sample (M4), so every column's stroke reaches its extremes
+    for (const l of g.levels) if (m / l.bin >= width) level = l;
     if (!level && !g.raw) level = g.levels[0] || null;
-    const out = [[]];
-    g.names.forEach(() => out.push([]));
-    if (m <= 0) return out;
-    const push = (i, ys, j) => {
-      out[0].push((g.start + i * g.dx) * XF);
-      for (let s = 0; s < ys.length; s++) {
-        const v = ys[s][j];
-        out[s + 1].push(isFinite(v) ? (v + g.offsets[s]) * g.yf : null);
-      }
-    };
-    if (!level) {
-      for (let i = i0; i <= i1; i++) push(i, g.raw, i);
-    } else {
-      const a = Math.max(0, lowerBound(level.idx, i0) - 1);
-      const b = Math.min(level.idx.length, lowerBound(level.idx, i1 + 1) + 1);
-      for (let j = a; j < b; j++) push(level.idx[j], level.y, j);
+    let a = i0, b = i1 + 1;
+    if (level) {
+      a = Math.max(0, lowerBound(level.idx, i0) - 1);
+      b = Math.min(level.idx.length, lowerBound(level.idx, i1 + 1) + 1);
     }
-    out.level = level ? level.bin : 1;
+    const k = Math.max(b - a, 0);
+    const xs = new Float64Array(k);
+    const out = [xs];
+    const ys = level ? level.y : g.raw;
+    for (let s = 0; s < ys.length; s++) {
+      const y = new Float64Array(k), src = ys[s], off = g.offsets[s], f = g.yf;
+      let gaps = false;
+      for (let j = 0; j < k; j++) {
+        const v = src[a + j];
+        if (v !== v) gaps = true;
+        y[j] = (v + off) * f;
+      }
+      // a gap (NaN: a track shorter than the others) as null, which uPlot leaves undrawn
+      out.push(gaps ? Array.from(y, (v) => (v === v ? v : null)) : y);
+    }
+    for (let j = 0; j < k; j++) xs[j] = (g.start + (level ? level.idx[a + j] : a + j) * g.dx) * XF;
     return out;
   }
   function valueAt(g, s, x) {
@@ -171,6 +176,7 @@
   function width() { return Math.max(300, panelsDiv.clientWidth - 4); }
   let cursorX = null;
   let panning = null;
+  let selectLock = false;
 
   const SHADES = { localized: "rgba(255,152,0,0.28)", bump: "rgba(198,40,40,0.35)", gap: "rgba(110,110,110,0.30)", exclusion: "rgba(33,150,243,0.22)" };
   function shade(u) {
@@ -201,7 +207,12 @@
     return Object.assign({
       drawClear: [shade],
       setSelect: [(u) => {
+        // the synced panels repeat the selection: the first of them zooms, once
         const s = u.select;
+        if (selectLock) return;
+        selectLock = true;
+        setTimeout(() => (selectLock = false), 0);
+        for (const p of all) if (p.u !== u) p.u.setSelect({ left: 0, top: 0, width: 0, height: 0 }, false);
         if (s.width > 4 && !panning) {
           const a = u.posToVal(s.left, "x") / XF, b = u.posToVal(s.left + s.width, "x") / XF;
           setRange(a, b);
@@ -371,19 +382,22 @@
   api.plots = all;
 
   // -- toggles: tracks and panels -------------------------------------------------------------
+  const boxes = { track: {}, panel: {} };
   for (const s of D.series) {
-    toggle(s.name, !S.hidden.has(s.name), (on) => {
+    boxes.track[s.name] = toggle(s.name, !S.hidden.has(s.name), (on) => {
       if (on) S.hidden.delete(s.name); else S.hidden.add(s.name);
       applyVisibility(); redraw(); writeHash();
     }, { "data-track": s.name, style: "color:" + s.colour });
   }
   for (const key in PANELS) {
-    toggle(PANELS[key], !S.panels.has(key), (on) => {
+    boxes.panel[key] = toggle(PANELS[key], !S.panels.has(key), (on) => {
       if (on) S.panels.delete(key); else S.panels.add(key);
       applyVisibility(); redraw(); writeHash();
     }, { "data-panel-toggle": key });
   }
   function applyVisibility() {
+    for (const n in boxes.track) boxes.track[n].checked = !S.hidden.has(n);
+    for (const k in boxes.panel) boxes.panel[k].checked = !S.panels.has(k);
     for (const p of all) {
       p.box.style.display = S.panels.has(p.panel) ? "none" : "";
       const names = p.panel === "iri" ? segments.map((s) => s.track) : p.grid.names;
@@ -497,7 +511,6 @@
   window.addEventListener("hashchange", () => { readHash(); applyVisibility(); redraw(); });
 
   api.marks.built = performance.now();
-  readHash();
   applyVisibility();
   setRange(S.x0, S.x1);
   requestAnimationFrame(() => {
