@@ -125,7 +125,8 @@ def test_readout_in_us_units(viewer, bump_road, tmp_path, capsys):
     box = page.locator(".panel[data-panel=iri] .u-over").bounding_box()
     page.mouse.move(x, box["y"] + 5)
     cursor = page.locator("#rp-cursor").text_content()
-    assert cursor.endswith(" ft") and float(cursor.split()[0]) == pytest.approx(100 / 0.3048, abs=3)
+    assert cursor.endswith(" ft")
+    assert float(cursor.split()[0]) == pytest.approx(100 / 0.3048, abs=3)
     cell = page.locator("#rp-readout tr[data-series=LEFT] td.iri").text_content()
     assert cell.split()[0] == f"{first['iri_in_per_mi']:.1f}"
     assert "0.0–528.0 ft" in cell
@@ -134,7 +135,9 @@ def test_readout_in_us_units(viewer, bump_road, tmp_path, capsys):
 def test_hostile_strings_are_shown_as_text(viewer, tmp_path):
     import roadprofile as rp
 
-    hostile = "<script>alert('x')</script>\"quoted\" 'single'\nnew line <img src=x onerror=alert(1)>"
+    hostile = (
+        "<script>alert('x')</script>\"quoted\" 'single'\nnew line <img src=x onerror=alert(1)>"
+    )
     road = rp.synthesize("B", length=200.0, dx=0.25, seed=2)
     out = tmp_path / "hostile.html"
     rp.view({hostile: road}, out, title=hostile)
@@ -197,7 +200,11 @@ def test_100_km_two_tracks_open_in_2_s_and_redraw_in_50_ms(viewer, long_run):
         const out = [];
         const median = (f) => {
           const t = [];
-          for (let r = 0; r < 3; r++) { const t0 = performance.now(); f(); t.push(performance.now() - t0); }
+          for (let r = 0; r < 3; r++) {
+            const t0 = performance.now();
+            f();
+            t.push(performance.now() - t0);
+          }
           return t.sort((p, q) => p - q)[1];
         };
         const steps = [[0, 100000], [20000, 80000], [45000, 55000], [49000, 51000],
