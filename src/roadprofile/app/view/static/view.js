@@ -192,8 +192,15 @@
     }
     const ctx = u.ctx;
     ctx.save();
+    clip(u, ctx);
     for (const k in paths) { ctx.fillStyle = SHADES[k]; ctx.fill(paths[k]); }
     ctx.restore();
+  }
+  function clip(u, ctx) {  // draw inside the plotting area only
+    const b = u.bbox;
+    ctx.beginPath();
+    ctx.rect(b.left, b.top, b.width, b.height);
+    ctx.clip();
   }
   function lowerBoundBy(a, v) {
     let lo = 0, hi = a.length;
@@ -321,6 +328,7 @@
     const y0 = u.valToPos(0, "y", true);
     const fills = {};
     ctx.save();
+    clip(u, ctx);
     shown.forEach((s, j) => {
       const outline = new Path2D();
       for (let i = 0; i < s.start.length; i++) {
