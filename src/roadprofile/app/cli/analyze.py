@@ -116,13 +116,30 @@ def _analysis(args: argparse.Namespace, *, ride: bool):
     return analyses, source
 
 
-def _write_report(analysis, path: str) -> str:
+def _write_report(analysis, path: str, view: str | None = None) -> str:
     from roadprofile.app import report
 
     if path == STDIO:
         sys.stdout.write(report.render(analysis))
         return STDIO
-    return str(report.write(analysis, path))
+    return str(report.write(analysis, path, view=view))
+
+
+def _write_view(analysis, source: str, path: str, report: str) -> str:
+    """The viewer of the report's profiles (each pass detrended, and their average), with
+    its IRI per interval; its address relative to the report's folder."""
+    import os
+
+    from roadprofile.app.view import view_files
+
+    written = view_files(
+        [(analysis.title, source, dict(analysis.detrended))],
+        path,
+        title=analysis.title,
+        segment_length=analysis.iri_segment_length,
+    )
+    folder = os.path.dirname(os.path.abspath(report)) if report != STDIO else os.getcwd()
+    return os.path.relpath(os.path.abspath(written), folder)
 
 
 def run_analyze(args: argparse.Namespace) -> ExitStatus:
@@ -168,8 +185,17 @@ def run_report(args: argparse.Namespace) -> ExitStatus:
         from roadprofile.io.atomic import check_folder
 
         check_folder(args.output)
+    if args.view is not None:
+        if args.output == STDIO:
+            raise UsageError("--view: the report on stdout cannot link to it; give -o FILE")
+        from roadprofile.io.atomic import check_folder
+
+        check_folder(args.view)
     analyses, source = _analysis(args, ride=True)
-    written = _write_report(analyses[0], args.output)
+    view = None
+    if args.view is not None:
+        view = _write_view(analyses[0], source, args.view, args.output)
+    written = _write_report(analyses[0], args.output, view)
     if written == STDIO:
         return ExitStatus.OK
     if args.json:
@@ -179,4 +205,6 @@ def run_report(args: argparse.Namespace) -> ExitStatus:
         print(documents.dumps(document))
     else:
         print(f"roadprofile report: {source}: wrote {written}")
+        if view is not None:
+            print(f"roadprofile report: {source}: wrote {args.view} (linked from the report)")
     return ExitStatus.OK

@@ -128,7 +128,13 @@ BOUNDS = {
 }
 
 #: The options that name a file (an empty name is no file).
-_PATHS = {"car": "--car", "reference": "--reference", "output": "--output", "report": "--report"}
+_PATHS = {
+    "car": "--car",
+    "reference": "--reference",
+    "output": "--output",
+    "report": "--report",
+    "view": "--view",
+}
 
 
 def check_value(option: str, value: float, where: Range) -> float:

@@ -102,6 +102,12 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument(
         "--json", action="store_true", help="print the analysis as JSON (with the report path)"
     )
+    report.add_argument(
+        "--view",
+        metavar="FILE.html",
+        help="also write the interactive viewer of the same profiles (roadprofile view), "
+        "linked from the report (default: none)",
+    )
     add_report_options(report)
     report.set_defaults(handler=analyze_command.run_report)
 

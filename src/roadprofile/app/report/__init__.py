@@ -101,16 +101,22 @@ def _title(analysis) -> str:
     return analysis.title if path is None else f"{analysis.title}: {path}"
 
 
-def _header(analysis) -> dict:
+def _header(analysis, view: str | None = None) -> dict:
     import roadprofile
 
-    return {
+    header = {
         "track": track_text(analysis.track),
         "survey": [(name.capitalize(), analysis.survey.get(name)) for name in SURVEY_FIELDS],
         "sources": list(analysis.sources),
         "created": analysis.created.strftime("%Y-%m-%d %H:%M %Z").strip(),
         "software": f"roadprofile {roadprofile.__version__}",
     }
+    if view is not None:  # only with a view: the reports without are as they were
+        from urllib.parse import quote
+
+        # percent-encoded: a file name is a relative address, never a scheme (javascript:)
+        header["view"] = {"href": quote(view), "text": view}
+    return header
 
 
 def _notes(analysis) -> dict[str, list[str]]:
@@ -123,10 +129,12 @@ def _notes(analysis) -> dict[str, list[str]]:
     }
 
 
-def context(analysis) -> dict[str, Any]:
+def context(analysis, *, view: str | None = None) -> dict[str, Any]:
     """The values the templates show: text, table rows (`Row`, `Cell`) and figure URIs.
 
     Every figure is drawn here; the templates only place and escape what they are given.
+    `view`: the address of the interactive view of the same profiles (``roadprofile
+    view``), linked from the header.
     """
     import roadprofile
 
@@ -135,7 +143,7 @@ def context(analysis) -> dict[str, Any]:
         "version": roadprofile.__version__,
         "sections": SECTIONS,
         "average": AVERAGE,
-        "header": _header(analysis),
+        "header": _header(analysis, view),
         "notes": _notes(analysis),
         "summary": sections.summary_section(analysis),
         "passes": sections.passes_section(analysis),
@@ -150,8 +158,8 @@ def context(analysis) -> dict[str, Any]:
     }
 
 
-def _chunks(analysis) -> Iterator[str]:
-    return environment().get_template(TEMPLATE).generate(context(analysis))
+def _chunks(analysis, view: str | None = None) -> Iterator[str]:
+    return environment().get_template(TEMPLATE).generate(context(analysis, view=view))
 
 
 # -- the page ------------------------------------------------------------------------------
@@ -172,7 +180,7 @@ def render(analysis) -> str:
     return "".join(_chunks(analysis))
 
 
-def write(analysis, path: str | Path) -> Path:
+def write(analysis, path: str | Path, *, view: str | None = None) -> Path:
     """Write the report of `analysis` to `path`, atomically.
 
     The page goes to a temporary file beside `path` that replaces it only once complete:
@@ -184,6 +192,9 @@ def write(analysis, path: str | Path) -> Path:
         From `roadprofile.app.analysis.analyze`.
     path : str or Path
         The file to write (usually ``*.html``).
+    view : str, optional
+        The address (relative to `path`) of the interactive view of the same profiles,
+        linked from the header.
 
     Returns
     -------
@@ -200,5 +211,5 @@ def write(analysis, path: str | Path) -> Path:
     path = check_folder(path)  # a missing folder: refused, as for every output
     if path.is_dir():
         raise ProfileError(f"{path}: a directory; expected a file name for the report")
-    atomic_write(path, _chunks(analysis))
+    atomic_write(path, _chunks(analysis, view))
     return path
