@@ -66,6 +66,20 @@ def test_drag_box_zooms_and_arrow_keys_pan(viewer, bump_view):
     assert lo2 == pytest.approx(lo + 0.2 * (hi - lo)) and hi2 - lo2 == pytest.approx(hi - lo)
 
 
+def test_shift_drag_pans_by_the_distance_dragged(viewer, bump_view):
+    page = viewer().open(bump_view, "range=200,400")
+    box = page.locator(".panel[data-panel=elevation] .u-over").bounding_box()
+    y = box["y"] + box["height"] / 2
+    page.keyboard.down("Shift")
+    page.mouse.move(box["x"] + 0.6 * box["width"], y)
+    page.mouse.down()
+    page.mouse.move(box["x"] + 0.35 * box["width"], y, steps=5)
+    page.mouse.up()
+    page.keyboard.up("Shift")
+    lo, hi = _range(page)  # a quarter of the width to the left: 50 m further along
+    assert lo == pytest.approx(250.0, abs=2) and hi == pytest.approx(450.0, abs=2)
+
+
 def test_click_on_a_listed_stretch_zooms_to_it(viewer, bump_view):
     page = viewer().open(bump_view)
     rows = page.locator("#rp-stretches tr.stretch.bump")

@@ -272,7 +272,8 @@
     over.addEventListener("mousedown", (e) => {
       if (!e.shiftKey) return;
       panning = { x: e.clientX, x0: S.x0, x1: S.x1, w: over.getBoundingClientRect().width };
-      e.stopPropagation();
+      e.stopImmediatePropagation();  // no box: uPlot's own listener does not see it
+      e.preventDefault();
     }, true);
   }
   window.addEventListener("mousemove", (e) => {
