@@ -191,3 +191,63 @@ def test_the_view_assets_are_package_data():
     for path in needed:
         name = path.relative_to(package).as_posix()
         assert any(fnmatch.fnmatch(name, p) for p in patterns), f"{name} is not package data"
+
+
+def _data(path) -> dict:
+    from tests.view.test_report_link import page_data
+
+    return page_data(path)
+
+
+def test_passes_of_several_files_are_overlaid_on_one_axis(tmp_path, capsys):
+    road = rp.synthesize("B", length=300.0, dx=0.25, seed=8)
+    first, second = tmp_path / "pass1.csv", tmp_path / "pass2.csv"
+    rp.write(road, first)
+    rp.write(road.segment(road.start + 10.0, road.start + 290.0), second)  # 40 samples in
+    out = tmp_path / "passes.html"
+    assert main(["view", str(first), str(second), "-o", str(out)]) == 0
+    data = _data(out)
+    assert [s["name"] for s in data["series"]] == ["pass1 elevation", "pass2 elevation"]
+    (grid,) = data["elevation"]  # one grid: the second pass sits 40 samples along
+    assert grid["names"] == ["pass1 elevation", "pass2 elevation"]
+    second_values = _decode(grid["raw"][1], "<f4") + grid["offsets"][1]
+    assert np.isnan(second_values[:40]).all() and np.isnan(second_values[-40:]).all()
+    assert np.allclose(second_values[40:-40], road.elevation[40:-40], atol=1e-5)
+
+
+def test_exclusions_and_filled_gaps_are_shaded_stretches(tmp_path, capsys):
+    out = tmp_path / "survey.html"
+    survey = rp.datasets.two_track_path()
+    argv = ["view", str(survey), "--missing", "-9999", "--gaps", "interpolate",
+            "--exclude", "500-560:bridge <b>deck</b>", "-o", str(out)]
+    assert main(argv) == 0
+    data = _data(out)
+    kinds = data["stretch_kinds"]
+    rows = [dict(zip(("kind", "track", "start", "end", "detail"), r, strict=True))
+            for r in data["stretches"]]
+    excluded = [r for r in rows if kinds[r["kind"]] == "exclusion"]
+    assert {(r["start"], r["end"], r["detail"]) for r in excluded} == {
+        (500.0, 560.0, "bridge <b>deck</b>")
+    }
+    assert len(excluded) == 2  # on each track
+    tracks = rp.read_channels(survey, missing=(-9999,), gaps="interpolate")
+    gaps = sorted(
+        (round(s, 4), round(e, 4)) for p in tracks.values() for s, e in p.meta["gaps"]
+    )
+    shown = sorted((r["start"], r["end"]) for r in rows if kinds[r["kind"]] == "gap")
+    assert shown == gaps
+    # the segments over the bridge are marked excluded, as roadprofile iri marks them
+    segments = data["segments"][0]
+    marked = [s for s, e in zip(segments["start"], segments["excluded"], strict=True) if e]
+    assert marked == [500.0]
+
+
+def test_open_hands_the_page_to_the_web_browser(tmp_path, monkeypatch, capsys, bump_road):
+    import webbrowser
+
+    opened = []
+    monkeypatch.setattr(webbrowser, "open", opened.append)
+    out = tmp_path / "v.html"
+    assert main(["view", str(bump_road), "-o", str(out), "--open"]) == 0
+    assert opened == [out.resolve().as_uri()]
+    assert f"wrote {out}" in capsys.readouterr().out

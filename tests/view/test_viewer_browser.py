@@ -161,7 +161,7 @@ def test_hostile_strings_are_shown_as_text(viewer, tmp_path):
     assert page.locator("#rp-title").text_content() == hostile
     assert page.locator("[data-track]").first.text_content().strip() == hostile.strip()
     assert page.evaluate("document.querySelectorAll('img, main script').length") == 0
-    assert page.title() == hostile.replace("\n", " ") or "<script>" in page.title()
+    assert "<script>alert('x')</script>" in page.title()  # the tab shows the text too
 
 
 def test_hostile_path_is_shown_as_text(viewer, bump_road, tmp_path):
