@@ -148,6 +148,8 @@
   const panelsDiv = el("div", { class: "panels" });
   const side = el("div", { class: "side" });
   root.append(controls, readout, panelsDiv, side);
+  readout.append(el("tr", {}, ""));
+  readout.firstChild.append(el("td", { class: "hint" }, "readout: move the cursor over a panel"));
   if (D.decimated) root.insertBefore(el("p", { class: "decimated", id: "rp-decimated" }, D.decimated), controls);
 
   const PANELS = { elevation: "Elevation", iri: "IRI per segment", continuous: "Continuous IRI", stretches: "Stretches" };
