@@ -4,6 +4,7 @@ Run from the repository: ``python examples/viewer_screenshots.py`` (needs Playwr
 Debian's chromium, as the viewer's tests). Writes docs/_static/viewer/*.png.
 """
 
+import os
 import shutil
 import tempfile
 import warnings
@@ -16,11 +17,14 @@ OUT = Path(__file__).resolve().parents[1] / "docs" / "_static" / "viewer"
 
 
 def pages(folder: Path) -> dict[str, tuple[Path, str]]:
-    survey = rp.datasets.two_track_path()
+    """The pages, made in `folder` (the working folder) from files named as a user names
+    them there: the screenshots show "survey.erd", not where the run made them."""
+    survey = Path("survey.erd")
+    shutil.copyfile(rp.datasets.two_track_path(), survey)
     profile = folder / "survey.html"
     main(["view", str(survey), "--missing", "-9999", "--gaps", "interpolate",
           "--title", "Bundled two-track survey", "-o", str(profile)])
-    roads = folder / "roads"
+    roads = Path("roads")
     roads.mkdir()
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
@@ -29,7 +33,7 @@ def pages(folder: Path) -> dict[str, tuple[Path, str]]:
             right = rp.synthesize(road_class, length=length, dx=0.25, seed=i + 10)
             rp.write((left.derive(name="LEFT", step="left"),
                       right.derive(name="RIGHT", step="right")), roads / f"road{i}.erd")
-    table = folder / "segments.csv"
+    table = Path("segments.csv")
     main(["survey", str(roads), "--workers", "1", "-o", str(table)])
     network = folder / "network.html"
     main(["view", str(table), "-o", str(network)])
@@ -50,6 +54,7 @@ def main_screenshots() -> None:
             args=["--no-sandbox"],
         )
         page = browser.new_page(viewport={"width": 1100, "height": 900})
+        os.chdir(tmp)
         for name, (path, fragment) in pages(Path(tmp)).items():
             page.goto(path.resolve().as_uri() + (f"#{fragment}" if fragment else ""))
             page.wait_for_function("document.body.dataset.ready === '1'")
