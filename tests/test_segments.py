@@ -189,3 +189,23 @@ def test_the_smoothness_text_shows_the_traces_coverage(tmp_path, cli):
     assert header[:2] == ["start_m", "end_m"] and "covered_from_m" in header
     assert float(first[0]) == 0.0
     assert float(first[header.index("covered_from_m")]) == pytest.approx(4.375)
+
+
+def test_tables_of_the_same_segments_share_one_index_and_keep_their_own_names():
+    # issue 19: the IntervalIndex is made once per boundaries (a view each), so that
+    # pandas aligns the tables of one profile without comparing intervals
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        profile = rp.synthesize("B", length=350.0, dx=0.25, seed=3)
+    iri = rp.iri(profile, segment_length=100.0)
+    rn = rp.ride_number(profile, segment_length=100.0)
+    assert iri.index.is_(rn.index)  # one index underneath: aligned without a comparison
+    segments = lay(profile, 100.0)
+    np.testing.assert_array_equal(iri.index.left, segments.left)
+    np.testing.assert_array_equal(iri.index.right, segments.right)
+    assert iri.index.closed == "left" and iri.index.name == "distance_m"
+    iri.index.name = "renamed"  # a caller's rename is its own table's
+    assert rn.index.name == "distance_m"
+    assert rp.iri(profile, segment_length=100.0).index.name == "distance_m"
+    other = rp.iri(profile, segment_length=50.0).index  # other boundaries, another index
+    assert not other.is_(rn.index) and len(other) == 7

@@ -7,6 +7,7 @@ profilograph's Profile Index and the survey all report on the `Segments` it retu
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -54,12 +55,15 @@ class Segments:
         return np.clip(index, 0, len(self) - 1)
 
     def intervals(self):
-        """The segments as a left-closed pandas IntervalIndex named ``distance_m``."""
-        import pandas as pd
+        """The segments as a left-closed pandas IntervalIndex named ``distance_m``.
 
-        return pd.IntervalIndex.from_arrays(
-            self.left, self.right, closed="left", name="distance_m"
-        )
+        Segments of the same boundaries get views of one index, made once:
+        building it costs about 0.1 ms, and the tables of one profile (IRI, Ride Number,
+        MRI, ...) then share it, so that pandas aligns them without comparing their
+        intervals. A view has its own name: renaming one index leaves the others as
+        they are.
+        """
+        return _intervals(self.left.tobytes(), self.right.tobytes()).view()
 
     def covered(self, positions, spacing: float) -> tuple[np.ndarray, np.ndarray]:
         """What of each segment a statistic evaluated at `positions` covers [m].
@@ -85,6 +89,17 @@ class Segments:
         lo = np.maximum(self.left, positions[0] - 0.5 * spacing)
         hi = np.minimum(self.right, positions[-1] + 0.5 * spacing)
         return np.where(held, lo, np.nan), np.where(held, hi, np.nan)
+
+
+@lru_cache(maxsize=64)
+def _intervals(left: bytes, right: bytes):
+    """The left-closed IntervalIndex ``distance_m`` of the boundaries `left`, `right` (the
+    bytes of float64 arrays), made once per boundaries (`Segments.intervals`)."""
+    import pandas as pd
+
+    return pd.IntervalIndex.from_arrays(
+        np.frombuffer(left), np.frombuffer(right), closed="left", name="distance_m"
+    )
 
 
 def shortest_rest(dx: float) -> float:

@@ -35,3 +35,27 @@ def test_the_watchdog_initializer_still_runs_in_each_worker():
     with new_pool(1) as pool:
         threads = pool.submit(eval, code).result()
     assert "roadprofile-watchdog" in threads
+
+
+@pytest.mark.parametrize(
+    ("argv", "starts"),
+    [
+        (["survey", "net", "-o", "t.parquet"], True),
+        (["survey", "net", "--workers", "2"], True),
+        (["survey", "net", "--workers", "1"], False),  # this process surveys
+        (["survey", "net", "--workers=1"], False),
+        (["survey", "net", "--scheduler", "tcp://h:8786"], False),  # a cluster's workers
+        (["survey", "--help"], False),
+        (["analyze", "road.erd"], False),
+        ([], False),
+    ],
+)
+def test_python_m_roadprofile_starts_a_surveys_workers_before_parsing(
+    monkeypatch, argv, starts
+):
+    from roadprofile.survey import pool
+
+    started = []
+    monkeypatch.setattr(pool, "start_workers_early", lambda: started.append(True))
+    pool.start_workers_for(argv)
+    assert started == ([True] if starts else [])

@@ -198,11 +198,12 @@ def ride_number(
         mean_square, intervals = _per_segment(track, out**2, k, segment_length)
         square = mean_square if square is None else square + mean_square
     pi = np.sqrt(square / len(runs))
-    frame = pd.DataFrame(
-        {"ride_number": 5.0 * np.exp(-coefficient * pi), "rn_profile_index": pi},
-        index=intervals,
-    )
-    result = exclusions.mark(frame if return_index else frame["ride_number"], tracks[0])
+    rn = 5.0 * np.exp(-coefficient * pi)
+    if return_index:
+        result = pd.DataFrame({"ride_number": rn, "rn_profile_index": pi}, index=intervals)
+    else:  # the Series alone: a DataFrame to take one column of costs half a millisecond
+        result = pd.Series(rn, index=intervals, name="ride_number")
+    result = exclusions.mark(result, tracks[0])
     return convert(result, units)
 
 

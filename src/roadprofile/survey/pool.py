@@ -27,6 +27,7 @@ __all__ = [
     "new_pool",
     "retried",
     "start_workers_early",
+    "start_workers_for",
     "watch_parent",
     "worker_context",
 ]
@@ -98,6 +99,27 @@ def start_workers_early() -> None:
         forkserver.ensure_running()
     finally:
         os.environ.pop(PARENT_VARIABLE, None)
+
+
+def start_workers_for(argv: Sequence[str]) -> None:
+    """`start_workers_early` for a command line ``survey ...`` that will survey on a pool.
+
+    Called by ``python -m roadprofile`` before the command line is imported and parsed
+    (a few tenths of a second), so that the workers' imports start at once. Not for
+    ``--workers 1`` (this process surveys), ``--scheduler`` (a cluster's workers do) or
+    ``--help``; an option this reading gets wrong costs a fork server that is not used
+    (it ends with this process) or the start it would have had anyway, in
+    ``roadprofile.app.cli.survey.run``, which decides.
+    """
+    argv = list(argv)
+    if argv[:1] != ["survey"] or any(a in ("-h", "--help") for a in argv):
+        return
+    for i, arg in enumerate(argv):
+        if arg.startswith("--scheduler"):
+            return
+        if arg == "--workers" and argv[i + 1 : i + 2] == ["1"] or arg == "--workers=1":
+            return
+    start_workers_early()
 
 
 def new_pool(workers: int) -> ProcessPoolExecutor:
