@@ -24,8 +24,11 @@ seen by polling every ``bench_survey.POLL_S``), and peak RSS: the command's own 
 ``os.wait4``) and the largest of its workers (their ``VmHWM``, read from ``/proc`` while
 they run). CPU: the command's own (``os.wait4``) and its workers' (``/proc``, sampled).
 
-Run: ``python benchmarks/bench_survey_cli.py [--repeats 3] [--files 500]``; quick:
-``python benchmarks/bench_survey_cli.py --quick`` (20 files, one round).
+``--src DIR`` (repeatable) runs the CLI cases of another checkout's ``src`` too, in the same
+rounds (e.g. a ``git worktree`` of an older commit), for a before/after under the same load.
+
+Run: ``python benchmarks/bench_survey_cli.py [--repeats 3] [--files 500] [--src DIR]``;
+quick: ``python benchmarks/bench_survey_cli.py --quick`` (20 files, one round).
 """
 
 from __future__ import annotations
@@ -105,11 +108,12 @@ class Run:
     """One fresh process: wall [s], its own CPU [s] and peak RSS [MiB] (``os.wait4``: with
     the descendants it waited for), and its descendants' (`Tree`)."""
 
-    def __init__(self, argv: list[str], parts: Path | None = None):
+    def __init__(self, argv: list[str], parts: Path | None = None, src: Path | None = None):
         with tempfile.TemporaryFile() as err:
             start = time.perf_counter()
             process = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=err,
-                                       env=python_env())
+                                       env=python_env(None if src is None
+                                                      else [src, *sys.path]))
             tree = Tree(process.pid, parts)
             tree.start = start
             self.stdout = process.stdout.read()
@@ -130,11 +134,11 @@ class Run:
                              f"{self.stderr.decode(errors='replace')[-400:]}")
 
 
-def cli(folder: Path, output: Path, workers: int) -> Run:
+def cli(folder: Path, output: Path, workers: int, src: Path | None = None) -> Run:
     parts = output.parent / f".{output.name}.parts"
     argv = [sys.executable, "-m", "roadprofile", "survey", str(folder), "-o", str(output),
             "--workers", str(workers)]
-    return Run(argv, parts)
+    return Run(argv, parts, src)
 
 
 def floor(script: Path, paths: list[Path]) -> Run:
@@ -145,6 +149,8 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="rounds of the cases")
     parser.add_argument("--files", type=int, default=bench_survey.FILES, help="ERD files")
+    parser.add_argument("--src", type=Path, action="append", default=[],
+                        help="another checkout's src whose CLI to time alongside")
     args = parse_args(parser, argv, "20 files, one round", files=20, repeats=1)
     start = time.perf_counter()
     paths = bench_survey.network(args.files)
@@ -163,6 +169,13 @@ def main(argv: list[str] | None = None) -> int:
         "CLI, 1 worker": lambda: cli(folder, out1, 1),
         "floor script (read_csv + rp.iri, 2 processes)": lambda: floor(script, paths),
     }
+    others = {}  # the CLI cases of each --src, after this checkout's
+    for k, src in enumerate(args.src):
+        outs = (work / f"two-{k}.parquet", work / f"one-{k}.parquet")
+        others[f"--src {k}: CLI, 2 workers"] = lambda o=outs[0], s=src: cli(folder, o, 2, s)
+        others[f"--src {k}: CLI, 1 worker"] = lambda o=outs[1], s=src: cli(folder, o, 1, s)
+        print(f"--src {k}: {src}")
+    cases.update(others)
     runs: dict[str, list[Run]] = {name: [] for name in cases}
     load = [os.getloadavg()[0]]
     for _ in range(args.repeats):
@@ -201,7 +214,7 @@ def main(argv: list[str] | None = None) -> int:
     table.note("CPU workers: the command's descendants (fork server, workers; /proc, sampled);"
                " peak RSS worker: their largest VmHWM; first file: the first part seen")
     table.print()
-    two, one, base = (best(n) for n in cases)
+    two, one, base = (best(n) for n in list(cases)[:3])
     print(f"\nrows: {len(table2)}; the 1- and 2-worker tables identical: {same}; "
           f"the floor's IRIs equal to the table's: {iri_same}")
     ok = two <= GOAL_S and two / base <= GOAL_FLOOR and one / two >= GOAL_SPEED_UP
@@ -210,6 +223,13 @@ def main(argv: list[str] | None = None) -> int:
     print(f"1 -> 2 workers: {one / two:.2f}x best (goal >= {GOAL_SPEED_UP}x); the machine's "
           f"own 1 -> 2 processes on a pure-CPU loop, each round: "
           f"{', '.join(f'{x:.2f}x' for x in speed_ups)} (2.0x on a quiet machine)")
+    for k in range(len(args.src)):
+        two_k, one_k = best(f"--src {k}: CLI, 2 workers"), best(f"--src {k}: CLI, 1 worker")
+        theirs = pd.read_parquet(work / f"two-{k}.parquet")
+        print(f"--src {k}: its table identical to this checkout's: {theirs.equals(table2)}")
+        print(f"--src {k}: CLI 2 workers {two_k:.2f} s, / floor {two_k / base:.2f}x, 1 -> 2 "
+              f"workers {one_k / two_k:.2f}x; this checkout's 2 workers {two_k / two:.2f}x "
+              "faster")
     return exit_status(ok and same and iri_same, args.quick)
 
 

@@ -209,3 +209,39 @@ def test_tables_of_the_same_segments_share_one_index_and_keep_their_own_names():
     assert rp.iri(profile, segment_length=100.0).index.name == "distance_m"
     other = rp.iri(profile, segment_length=50.0).index  # other boundaries, another index
     assert not other.is_(rn.index) and len(other) == 7
+
+
+def test_the_per_segment_means_are_the_bincount_of_each_slope_sample_by_its_centre():
+    # issue 19: the slope samples' segments are made once per grid; each statistic's means
+    # are still those of the slope samples whose centres each segment holds (ASTM E1926)
+    from roadprofile.smoothness.quartercar import segment_means
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        profile = rp.synthesize("C", length=250.0, dx=0.1, seed=5)
+    k = 3  # 0.25 m / 0.1 m, rounded
+    size = profile.n - k
+    values = np.arange(size, dtype=float)
+    for _ in range(2):  # made, then taken from the cache: the same means
+        means, intervals = segment_means(profile, values, k, 100.0)
+        centres = profile.start + (np.arange(size) + 1.5) * profile.dx
+        expected = [values[(centres >= a) & (centres < b)].mean()
+                    for a, b in [(0, 100), (100, 200), (200, np.inf)]]
+        np.testing.assert_allclose(means, expected, rtol=1e-15)
+        assert list(intervals.right) == [100.0, 200.0, 250.0]
+    other, _ = segment_means(profile, values[::-1].copy(), k, 100.0)
+    assert other[0] > other[-1]  # another statistic on the same grid: its own means
+
+
+def test_two_paths_on_one_grid_are_not_cut_by_overlap():
+    from roadprofile.smoothness.quartercar import overlap
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        left = rp.synthesize("B", length=100.0, dx=0.25, seed=1)
+        right = rp.synthesize("B", length=100.0, dx=0.25, seed=2)
+    assert overlap(left, right) == (left, right)
+    shifted = right.segment(10.0, 100.0)
+    a, b = overlap(left, shifted)
+    assert a.start == b.start == 10.0 and a.n == b.n == shifted.n
+    np.testing.assert_array_equal(a.elevation, left.elevation[40:])

@@ -15,7 +15,7 @@ from roadprofile.checks import finite
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness.quartercar import BASE_LENGTH_M
 
-__all__ = ["Segments", "lay", "shortest_rest"]
+__all__ = ["Segments", "lay", "segment_of", "shortest_rest"]
 
 # a position within this fraction of a segment of a boundary is on it (floating-point sums)
 _ON_BOUNDARY = 1e-9
@@ -50,9 +50,7 @@ class Segments:
         A position on a boundary belongs to the segment it starts; positions in a rest
         joined to the last segment (see `lay`) belong to that segment.
         """
-        offset = (np.asarray(positions, dtype=float) - self.start) / self.length
-        index = np.floor(offset + _ON_BOUNDARY).astype(np.intp)
-        return np.clip(index, 0, len(self) - 1)
+        return segment_of(positions, self.start, self.length, len(self))
 
     def intervals(self):
         """The segments as a left-closed pandas IntervalIndex named ``distance_m``.
@@ -100,6 +98,14 @@ def _intervals(left: bytes, right: bytes):
     return pd.IntervalIndex.from_arrays(
         np.frombuffer(left), np.frombuffer(right), closed="left", name="distance_m"
     )
+
+
+def segment_of(positions, start: float, length: float, count: int) -> np.ndarray:
+    """The segment (0 to ``count - 1``) of each position [m] among `count` segments of
+    `length` from `start` (`Segments.of`, which says the rule)."""
+    offset = (np.asarray(positions, dtype=float) - start) / length
+    index = np.floor(offset + _ON_BOUNDARY).astype(np.intp)
+    return np.clip(index, 0, count - 1)
 
 
 def shortest_rest(dx: float) -> float:

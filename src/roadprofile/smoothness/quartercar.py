@@ -448,13 +448,30 @@ def segment_means(profile: Profile, values: np.ndarray, k: int, segment_length):
     from roadprofile.segments import lay  # here: segments takes the base length from us
 
     segments = lay(profile, segment_length)
-    centre = profile.start + (np.arange(values.size) + 0.5 * k) * profile.dx
-    index = segments.of(centre)
-    count = np.bincount(index, minlength=len(segments))
+    index, count = _slope_segments(
+        values.size, k, profile.start, profile.dx, segments.length, len(segments)
+    )
     total = np.bincount(index, weights=values, minlength=len(segments))
     with np.errstate(invalid="ignore", divide="ignore"):
         means = total / count
     return means, segments.intervals()
+
+
+@lru_cache(maxsize=16)
+def _slope_segments(size: int, k: int, start: float, dx: float, length: float, count: int):
+    """(segment of each slope sample, slope samples per segment) of `segment_means`, read-only.
+
+    The same for every statistic of one grid (a file's tracks, its IRI, Ride Number, MRI
+    and HRI): made once. A slope sample belongs to the segment that holds its centre.
+    """
+    from roadprofile.segments import segment_of  # here: segments takes the base length from us
+
+    centre = start + (np.arange(size) + 0.5 * k) * dx
+    index = segment_of(centre, start, length, count)
+    per_segment = np.bincount(index, minlength=count)
+    index.setflags(write=False)
+    per_segment.setflags(write=False)
+    return index, per_segment
 
 
 def overlap(left: Profile, right: Profile) -> tuple[Profile, Profile]:
@@ -468,7 +485,8 @@ def overlap(left: Profile, right: Profile) -> tuple[Profile, Profile]:
     Returns
     -------
     tuple of Profile
-        Both cut to the overlap, with the same start and number of samples.
+        Both cut to the overlap, with the same start and number of samples (two paths
+        that already share them are returned as they are).
 
     Raises
     ------
@@ -486,6 +504,8 @@ def overlap(left: Profile, right: Profile) -> tuple[Profile, Profile]:
             f"left, right: sample grids differ by {(shift % 1) * left.dx:g} m "
             "(starts must differ by a whole number of samples)"
         )
+    if left.start == right.start and left.n == right.n:  # the same grid: nothing to cut
+        return left, right
     a, b = max(left.start, right.start), min(left.end, right.end)
     if b - a < left.dx:
         raise ProfileError(
