@@ -164,10 +164,21 @@ def lay(profile: Profile, segment_length) -> Segments:
             f"got {segment_length!r}",
             parameter="segment_length",
         )
-    full = max(1, int(np.floor(profile.length / length + _ON_BOUNDARY)))
-    rest = profile.length - full * length
-    count = full + 1 if rest >= shortest_rest(profile.dx) else full
+    start = float(profile.start)
+    return _laid(start, float(profile.length), float(profile.dx), length, bool(np.signbit(start)))
+
+
+@lru_cache(maxsize=64)
+def _laid(start: float, total: float, dx: float, length: float, signbit: bool) -> Segments:
+    """`lay` of a profile from `start`, `total` long [m], at `dx`: made once per grid (the
+    boundaries read-only, so that every table of the grid shares them; `signbit` tells
+    a start of -0.0 from one of 0.0, which the cache takes for the same)."""
+    full = max(1, int(np.floor(total / length + _ON_BOUNDARY)))
+    rest = total - full * length
+    count = full + 1 if rest >= shortest_rest(dx) else full
     # to the nanometre, so that 3 x 160.9344 reads 482.8032 (round is exact; np.round is not)
-    left = np.array([round(profile.start + j * length, 9) for j in range(count)])
-    right = np.append(left[1:], round(profile.start + profile.length, 9))
-    return Segments(float(profile.start), length, left, right)
+    left = np.array([round(start + j * length, 9) for j in range(count)])
+    right = np.append(left[1:], round(start + total, 9))
+    left.setflags(write=False)
+    right.setflags(write=False)
+    return Segments(start, length, left, right)
