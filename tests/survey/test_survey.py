@@ -382,3 +382,27 @@ def test_a_batch_travels_by_column_and_unpacks_to_the_same_rows(network, tmp_pat
                     assert np.isnan(mine[column])
                 else:
                     assert mine[column] == value and type(mine[column]) is float
+
+
+def test_the_parts_folder_is_swept_once_not_once_per_part(network, tmp_path, monkeypatch):
+    # issue 19, goal 6: a sweep per part read the whole folder for each file (time
+    # quadratic in the files); the survey sweeps once, as it opens the folder
+    import subprocess
+    import sys
+
+    from roadprofile.io import atomic
+
+    folder, paths = network
+    parts = tmp_path / "parts"
+    parts.mkdir()
+    child = subprocess.Popen([sys.executable, "-c", "pass"])
+    child.wait()  # its pid: a writer that is dead
+    stale = parts / f".rp-{child.pid}-{atomic.host_id()}-0123abcd.x.json.tmp"
+    stale.write_text("partial")
+    scans = []
+    real = os.scandir
+    monkeypatch.setattr(atomic.os, "scandir", lambda d: scans.append(str(d)) or real(d))
+    table = rp.survey(folder, workers=1, parts=parts, **run())
+    assert not stale.exists()  # the killed writer's file, swept
+    assert scans.count(str(parts)) == 1  # once, for every part written there
+    assert len(list(parts.iterdir())) == len(paths) == table["source"].nunique()

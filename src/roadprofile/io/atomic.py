@@ -94,6 +94,7 @@ def atomic_write_bytes(
     data: bytes | Iterable[bytes | memoryview],
     *,
     durable: bool = True,
+    sweep: bool = True,
 ) -> None:
     """Write `data` to the file `path` atomically, as `atomic_write` writes text.
 
@@ -114,6 +115,10 @@ def atomic_write_bytes(
         may lose it (or, on some filesystems, leave it empty): for files a reader checks
         and can make again (a survey's parts), where two flushes per file would cost more
         than the file.
+    sweep : bool, default True
+        First remove what killed writers left in the folder (`sweep_stale`). False for
+        the many files of one folder that its writer swept once (a survey's parts: a
+        sweep per file reads the whole folder each time, quadratic in the files).
 
     Raises
     ------
@@ -129,10 +134,10 @@ def atomic_write_bytes(
             for chunk in chunks:
                 stream.write(chunk)
 
-    _atomic(path, fill, durable=durable)
+    _atomic(path, fill, durable=durable, sweep=sweep)
 
 
-def _atomic(path: str | os.PathLike, fill, *, durable: bool = True) -> None:
+def _atomic(path: str | os.PathLike, fill, *, durable: bool = True, sweep: bool = True) -> None:
     """Create the file `path` atomically; ``fill(fd)`` writes its content."""
     path = Path(path)
     target = path
@@ -142,7 +147,8 @@ def _atomic(path: str | os.PathLike, fill, *, durable: bool = True) -> None:
         directory = target.parent
         _refuse_missing_folder(path, target)
         mode = _existing_mode(target)
-        _sweep(directory)
+        if sweep:
+            sweep_stale(directory)
         fd, linked = _create(directory, target.name)
         try:
             fill(fd)
@@ -337,8 +343,11 @@ def host_id() -> str:
     return _HOST[0]
 
 
-def _sweep(directory: Path) -> None:
-    """Remove our temporary files in `directory` whose writer is no longer alive."""
+def sweep_stale(directory: str | os.PathLike) -> None:
+    """Remove our temporary files in `directory` whose writer is no longer alive.
+
+    Every atomic write does it first (unless told not to: ``sweep=False``); a writer of
+    many files into one folder does it once."""
     host = host_id()
     try:
         with os.scandir(directory) as entries:

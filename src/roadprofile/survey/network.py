@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from roadprofile.checks import positive
-from roadprofile.io.atomic import check_folder
+from roadprofile.io.atomic import check_folder, sweep_stale
 from roadprofile.survey.executors import Completed, check_workers
 from roadprofile.survey.manifests import jobs as expand_sources
 from roadprofile.survey.table import LABELS, frame, part_path, read_part, with_units, write_part
@@ -133,6 +133,7 @@ def survey(
     if folder is not None:
         check_folder(folder)  # the folder it goes into must exist, as for any output
         folder.mkdir(exist_ok=True)
+        sweep_stale(folder)  # once: the parts are written without a sweep each
         for i, (path, options) in enumerate(tasks):
             if results[i] is None:
                 results[i] = read_part(part_path(folder, path, options))

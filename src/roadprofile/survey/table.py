@@ -187,10 +187,13 @@ def write_part(path: Path, rows: list[dict]) -> None:
     Atomic but not flushed to disk (``durable=False``): two ``fsync`` per file cost 3-20
     ms of the survey's process each, more than the file's survey, and a part a power cut
     spoilt is no part to `read_part` (which checks it), so its file is surveyed again.
+    What killed writers left in the folder is not looked for here: the survey does it
+    once, as it opens the folder (a sweep per part read the whole folder each time).
     """
     values = [[row.get(column) for column in COLUMNS] for row in rows]
     text = json.dumps({"columns": list(COLUMNS), "rows": values}, ensure_ascii=True)
-    atomic_write_bytes(path, text.encode("ascii"), durable=False)
+    # the folder is swept once, by the survey that opens it (`roadprofile.io.atomic.sweep_stale`)
+    atomic_write_bytes(path, text.encode("ascii"), durable=False, sweep=False)
 
 
 def read_part(path: Path) -> list[dict] | None:
