@@ -7,6 +7,7 @@ profilograph's Profile Index and the survey all report on the `Segments` it retu
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
 import numpy as np
 
@@ -14,7 +15,7 @@ from roadprofile.checks import finite
 from roadprofile.profile import Profile, ProfileError
 from roadprofile.smoothness.quartercar import BASE_LENGTH_M
 
-__all__ = ["Segments", "lay", "shortest_rest"]
+__all__ = ["Segments", "lay", "segment_of", "shortest_rest"]
 
 # a position within this fraction of a segment of a boundary is on it (floating-point sums)
 _ON_BOUNDARY = 1e-9
@@ -49,17 +50,18 @@ class Segments:
         A position on a boundary belongs to the segment it starts; positions in a rest
         joined to the last segment (see `lay`) belong to that segment.
         """
-        offset = (np.asarray(positions, dtype=float) - self.start) / self.length
-        index = np.floor(offset + _ON_BOUNDARY).astype(np.intp)
-        return np.clip(index, 0, len(self) - 1)
+        return segment_of(positions, self.start, self.length, len(self))
 
     def intervals(self):
-        """The segments as a left-closed pandas IntervalIndex named ``distance_m``."""
-        import pandas as pd
+        """The segments as a left-closed pandas IntervalIndex named ``distance_m``.
 
-        return pd.IntervalIndex.from_arrays(
-            self.left, self.right, closed="left", name="distance_m"
-        )
+        Segments of the same boundaries get views of one index, made once:
+        building it costs about 0.1 ms, and the tables of one profile (IRI, Ride Number,
+        MRI, ...) then share it, so that pandas aligns them without comparing their
+        intervals. A view has its own name: renaming one index leaves the others as
+        they are.
+        """
+        return _intervals(self.left.tobytes(), self.right.tobytes()).view()
 
     def covered(self, positions, spacing: float) -> tuple[np.ndarray, np.ndarray]:
         """What of each segment a statistic evaluated at `positions` covers [m].
@@ -85,6 +87,25 @@ class Segments:
         lo = np.maximum(self.left, positions[0] - 0.5 * spacing)
         hi = np.minimum(self.right, positions[-1] + 0.5 * spacing)
         return np.where(held, lo, np.nan), np.where(held, hi, np.nan)
+
+
+@lru_cache(maxsize=64)
+def _intervals(left: bytes, right: bytes):
+    """The left-closed IntervalIndex ``distance_m`` of the boundaries `left`, `right` (the
+    bytes of float64 arrays), made once per boundaries (`Segments.intervals`)."""
+    import pandas as pd
+
+    return pd.IntervalIndex.from_arrays(
+        np.frombuffer(left), np.frombuffer(right), closed="left", name="distance_m"
+    )
+
+
+def segment_of(positions, start: float, length: float, count: int) -> np.ndarray:
+    """The segment (0 to ``count - 1``) of each position [m] among `count` segments of
+    `length` from `start` (`Segments.of`, which says the rule)."""
+    offset = (np.asarray(positions, dtype=float) - start) / length
+    index = np.floor(offset + _ON_BOUNDARY).astype(np.intp)
+    return np.clip(index, 0, count - 1)
 
 
 def shortest_rest(dx: float) -> float:
@@ -143,10 +164,21 @@ def lay(profile: Profile, segment_length) -> Segments:
             f"got {segment_length!r}",
             parameter="segment_length",
         )
-    full = max(1, int(np.floor(profile.length / length + _ON_BOUNDARY)))
-    rest = profile.length - full * length
-    count = full + 1 if rest >= shortest_rest(profile.dx) else full
+    start = float(profile.start)
+    return _laid(start, float(profile.length), float(profile.dx), length, bool(np.signbit(start)))
+
+
+@lru_cache(maxsize=64)
+def _laid(start: float, total: float, dx: float, length: float, signbit: bool) -> Segments:
+    """`lay` of a profile from `start`, `total` long [m], at `dx`: made once per grid (the
+    boundaries read-only, so that every table of the grid shares them; `signbit` tells
+    a start of -0.0 from one of 0.0, which the cache takes for the same)."""
+    full = max(1, int(np.floor(total / length + _ON_BOUNDARY)))
+    rest = total - full * length
+    count = full + 1 if rest >= shortest_rest(dx) else full
     # to the nanometre, so that 3 x 160.9344 reads 482.8032 (round is exact; np.round is not)
-    left = np.array([round(profile.start + j * length, 9) for j in range(count)])
-    right = np.append(left[1:], round(profile.start + profile.length, 9))
-    return Segments(float(profile.start), length, left, right)
+    left = np.array([round(start + j * length, 9) for j in range(count)])
+    right = np.append(left[1:], round(start + total, 9))
+    left.setflags(write=False)
+    right.setflags(write=False)
+    return Segments(start, length, left, right)
