@@ -53,9 +53,25 @@ def test_the_watchdog_initializer_still_runs_in_each_worker():
 def test_python_m_roadprofile_starts_a_surveys_workers_before_parsing(
     monkeypatch, argv, starts
 ):
-    from roadprofile.survey import pool
+    from roadprofile.survey import startup
 
     started = []
-    monkeypatch.setattr(pool, "start_workers_early", lambda: started.append(True))
-    pool.start_workers_for(argv)
+    monkeypatch.setattr(startup, "start_workers_early", lambda: started.append(True))
+    startup.start_workers_for(argv)
     assert started == ([True] if starts else [])
+
+
+def test_the_workers_start_before_the_command_imports_anything_heavy():
+    # `roadprofile survey` starts the fork server from `roadprofile.command` before the
+    # command line is imported: that path imports neither pandas nor the survey's work
+    import subprocess
+    import sys
+
+    code = (
+        "import sys; import roadprofile.command, roadprofile.survey.startup; "
+        "print(sorted(m for m in ('pandas', 'scipy', 'roadprofile.survey.work', "
+        "'roadprofile.app.cli') if m in sys.modules))"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"

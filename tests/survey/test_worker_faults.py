@@ -24,8 +24,8 @@ import pandas as pd
 import pytest
 
 import roadprofile as rp
+from roadprofile import workers
 from roadprofile.app.cli import EXIT_SOME_FAILED, main
-from roadprofile.survey import pool as survey_pool
 from roadprofile.survey import work
 from roadprofile.survey.pool import WORKER_DIED
 from roadprofile.survey.table import read_table
@@ -173,11 +173,11 @@ def test_the_watchdog_ends_a_worker_whose_parent_died_without_a_signal(tmp_path)
     script = f"""
 import os, sys, time
 sys.path.insert(0, {str(SRC)!r})
-from roadprofile.survey import pool
+from roadprofile import workers
 pid = os.fork()
 if pid == 0:
-    pool.sys.platform = "no-prctl"  # the watchdog alone
-    pool.watch_parent(os.getppid())
+    workers.sys.platform = "no-prctl"  # the watchdog alone
+    workers.watch_parent(os.getppid())
     open({str(child_pid)!r}, "w").write(str(os.getpid()))
     time.sleep(30)
     os._exit(0)
@@ -214,7 +214,7 @@ def test_a_pool_of_the_callers_that_breaks_is_replaced_and_the_parts_kept(
 
     monkeypatch.setattr(work, "survey_file", killing)
     # the retry's pools of the survey's own forked too, so that they inherit the patch
-    monkeypatch.setattr(survey_pool, "START_METHOD", "fork")
+    monkeypatch.setattr(workers, "START_METHOD", "fork")
     parts = tmp_path / "parts"
     with ProcessPoolExecutor(2, mp_context=multiprocessing.get_context("fork")) as pool:
         table = rp.survey([str(p) for p in paths], executor=pool, parts=parts)

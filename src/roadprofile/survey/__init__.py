@@ -5,10 +5,22 @@ The names an application needs are re-exported here (``from roadprofile.survey i
 connect, write_table``); each module says what it holds.
 """
 
-from roadprofile.survey.executors import DASK_WORKER_CONFIG, connect
-from roadprofile.survey.manifests import MANIFEST_COLUMNS
-from roadprofile.survey.table import COLUMNS, US_COLUMNS, read_table, with_units, write_table
-from roadprofile.survey.work import segment_rows, survey_file
+from roadprofile.lazy import lazy_package as _lazy_package
+
+# public name -> module that defines it, imported on the name's first use (PEP 562): so that
+# `roadprofile.survey.startup` can start the workers before any of them is imported
+_EXPORTS = {
+    "DASK_WORKER_CONFIG": "roadprofile.survey.executors",
+    "connect": "roadprofile.survey.executors",
+    "MANIFEST_COLUMNS": "roadprofile.survey.manifests",
+    "COLUMNS": "roadprofile.survey.table",
+    "US_COLUMNS": "roadprofile.survey.table",
+    "read_table": "roadprofile.survey.table",
+    "with_units": "roadprofile.survey.table",
+    "write_table": "roadprofile.survey.table",
+    "segment_rows": "roadprofile.survey.work",
+    "survey_file": "roadprofile.survey.work",
+}
 
 __all__ = [
     "COLUMNS",
@@ -22,3 +34,5 @@ __all__ = [
     "with_units",
     "write_table",
 ]
+
+_lazy_package(__name__, _EXPORTS, {})

@@ -67,7 +67,7 @@ def _kept(exc: Exception, parts) -> str:
 def run(args: argparse.Namespace) -> ExitStatus:
     """``survey``: write the table, then its summary; exit 3 if some files are error rows."""
     if args.scheduler is None and args.workers != 1:
-        from roadprofile.survey.pool import start_workers_early
+        from roadprofile.survey.startup import start_workers_early
 
         start_workers_early()  # the workers' imports beside this process's
         import pandas  # noqa: F401  the table's, now beside them rather than after the last file
