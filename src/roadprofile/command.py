@@ -1,7 +1,8 @@
 """The ``roadprofile`` command: the console script and ``python -m roadprofile``.
 
-A survey's workers are started before the command line is even imported
-(`roadprofile.survey.startup.start_workers_for`), so that their imports run beside the
+A survey's workers, or a report's figure workers, are started before the command line is
+even imported (`roadprofile.survey.startup.start_workers_for`,
+`roadprofile.app.figure_workers.start_for`), so that their imports run beside the
 command's; then the command runs (`roadprofile.app.cli.main`).
 """
 
@@ -16,6 +17,10 @@ def main() -> int:
         from roadprofile.survey.startup import start_workers_for
 
         start_workers_for(sys.argv[1:])
+    elif sys.argv[1:2] in (["report"], ["analyze"]):  # the figures' workers, likewise
+        from roadprofile.app.figure_workers import start_for
+
+        start_for(sys.argv[1:])
     from roadprofile.app.cli import main as run
 
     return run()

@@ -156,3 +156,35 @@ def test_the_ride_models_import_without_scipy(name):
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                           env=dict(os.environ, PYTHONPATH=str(SRC)))
     assert done.stdout.strip() == "False", done.stderr
+
+
+@pytest.mark.parametrize(
+    ("argv", "starts"),
+    [
+        (["report"], True),
+        (["report", "run1.csv", "-o", "r.html"], True),
+        (["analyze", "run1.csv", "--report", "r.html"], True),
+        (["analyze", "run1.csv", "--report=r.html"], True),
+        (["analyze", "run1.csv"], False),  # no figure drawn
+        (["report", "--help"], False),
+        (["survey", "net"], False),
+        ([], False),
+    ],
+)
+def test_the_command_starts_the_figure_workers_before_parsing_only_for_a_report(
+    monkeypatch, argv, starts
+):
+    from roadprofile.app import figure_workers
+
+    started = []
+    monkeypatch.setattr(figure_workers, "start", lambda: started.append(True))
+    figure_workers.start_for(argv)
+    assert started == ([True] if starts else [])
+
+
+def test_a_bad_number_of_workers_before_parsing_is_left_to_the_command_to_tell(monkeypatch):
+    from roadprofile.app import figure_workers
+
+    monkeypatch.setenv("ROADPROFILE_FIGURE_WORKERS", "-1")
+    figure_workers.start_for(["report"])  # no error here: the command says it, exit 2
+    assert not figure_workers._POOL

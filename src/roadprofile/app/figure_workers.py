@@ -27,13 +27,21 @@ import importlib
 import os
 import threading
 import types
-from collections.abc import Callable, Iterator
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from roadprofile import workers
 from roadprofile.profile import ProfileError
 
-__all__ = ["FIGURE_MODULES", "WORKERS_VARIABLE", "deferred", "drawing", "start", "wanted"]
+__all__ = [
+    "FIGURE_MODULES",
+    "WORKERS_VARIABLE",
+    "deferred",
+    "drawing",
+    "start",
+    "start_for",
+    "wanted",
+]
 
 #: The environment variable that sets the number of figure workers (0: draw in-process).
 WORKERS_VARIABLE = "ROADPROFILE_FIGURE_WORKERS"
@@ -55,6 +63,7 @@ FIGURE_MODULES = (
     "vehicle.sweep",
     "roadprofile.app.analysis",
     "roadprofile.app.report.figures",
+    "roadprofile.app.report.warmup",  # last: one figure drawn, its caches kept for all
 )
 
 # the figures asked for inside `drawing()`: (dict to fill, future or None, job)
@@ -93,6 +102,22 @@ def start() -> None:
     threading.Thread(
         target=_start_pool, args=(count,), name="roadprofile-figure-workers", daemon=True
     ).start()
+
+
+def start_for(argv: Sequence[str]) -> None:
+    """`start` for a command line that writes a report (``report ...``, ``analyze ...
+    --report FILE``), called by the ``roadprofile`` command before the command line is
+    imported and parsed (`roadprofile.command`), so that the fork server's imports start at
+    once; a bad ``ROADPROFILE_FIGURE_WORKERS`` is left to the command to tell. Nothing for
+    ``--help``, or any other command."""
+    argv = list(argv)
+    command, options = argv[:1], argv[1:]
+    if any(a in ("-h", "--help") for a in options):
+        return
+    report_option = any(a == "--report" or a.startswith("--report=") for a in options)
+    if command == ["report"] or (command == ["analyze"] and report_option):
+        with contextlib.suppress(ProfileError):
+            start()
 
 
 def _start_pool(count: int) -> None:

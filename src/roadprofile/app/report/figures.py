@@ -47,6 +47,13 @@ _PSD = _PLAIN._replace(bottom=0.49, top=0.46)
 _RIDE = _PLAIN._replace(left=0.56, gap=0.51, legends_beside=True)
 
 
+def report_style():
+    """The matplotlib style of every figure of the reports (a ``rc_context``)."""
+    import matplotlib
+
+    return matplotlib.rc_context(_RC)
+
+
 # -- figures -------------------------------------------------------------------------------
 def _figure(
     draw: Callable[[Any], None], size: tuple[float, float], alt: str, margins: Margins = _PLAIN
@@ -58,12 +65,11 @@ def _figure(
     labels (`_fit_tick_labels`) and to legends beside the axes (`_legend_room`), and the
     figure is drawn once.
     """
-    import matplotlib
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     width, height = size
-    with matplotlib.rc_context(_RC):
+    with report_style():
         fig = Figure(figsize=size, dpi=DPI)
         fig.subplots_adjust(
             left=margins.left / width,

@@ -1,0 +1,42 @@
+"""Imported by the figure workers' fork server (`roadprofile.app.figure_workers`), last:
+draws one small figure of each kind the report has, so that what matplotlib builds on its
+first use (the fonts, their glyph caches, the mathtext parser of log axes' labels, the tick
+machinery) is built once, in the fork server, and every worker starts with it.
+
+Importing it draws on an Agg canvas and keeps nothing; it has nothing to offer a caller.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from roadprofile.app.report.figures import DPI, report_style
+
+__all__: list[str] = []
+
+
+def _warm() -> None:
+    with report_style(), np.errstate(divide="ignore"):
+        fig = Figure(figsize=(3.0, 2.0), dpi=DPI)
+        canvas = FigureCanvasAgg(fig)
+        plain, log = fig.subplots(1, 2)
+        x = np.linspace(1.0, 100.0, 50)
+        plain.plot(x, np.sin(x), label="line")
+        plain.bar(x[:5], x[:5], label="bars")
+        plain.axvspan(10.0, 20.0, alpha=0.3)
+        plain.set_title("title")
+        plain.set_xlabel("distance [m]")
+        plain.legend(loc="upper right")
+        log.loglog(x, x**-2.0, label="PSD")
+        log.grid(True, which="both")
+        log.secondary_xaxis("top", functions=(np.reciprocal, np.reciprocal))
+        log.legend()
+        canvas.draw()
+        canvas.print_png(io.BytesIO())
+
+
+_warm()
