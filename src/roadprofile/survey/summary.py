@@ -49,22 +49,27 @@ def weighted_iri(rows) -> float:
 def per_file(table):
     """A row per file surveyed: ``source``, ``track`` (its first), ``length_m``,
     ``excluded_m`` (of its segments that overlap an exclusion) and ``iri_m_per_km`` over
-    the other segments (`weighted_iri`), files in the order of the table."""
+    the other segments (`weighted_iri`, the same operations), files in the order of the
+    table. The columns are taken out of the table once, not per file (a survey has
+    thousands).
+    """
     import pandas as pd
 
     road = first_tracks(table)
+    length = (road["end_m"] - road["start_m"]).to_numpy(dtype=float)
+    marks = road["excluded"]
+    kept = (marks.isna() | (marks == "")).to_numpy()
+    iri = road["iri_m_per_km"].to_numpy(dtype=float)
+    tracks = road["track"].to_numpy(dtype=object)
     found = []
-    for source, rows in road.groupby("source", sort=False):
-        length = float((rows["end_m"] - rows["start_m"]).sum())
-        kept = included(rows)
+    for source, rows in road.groupby("source", sort=False).indices.items():
+        part = length[rows]
+        keep = kept[rows]
+        rated = keep & np.isfinite(iri[rows]) & np.isfinite(part)
+        total = part[rated].sum()
+        mean = float(np.dot(iri[rows][rated], part[rated]) / total) if total > 0 else np.nan
         found.append(
-            {
-                "source": source,
-                "track": rows["track"].iloc[0],
-                "length_m": length,
-                "excluded_m": length - float((kept["end_m"] - kept["start_m"]).sum()),
-                "iri_m_per_km": weighted_iri(kept),
-            }
+            (source, tracks[rows[0]], part.sum(), part.sum() - part[keep].sum(), mean)
         )
     columns = ["source", "track", "length_m", "excluded_m", "iri_m_per_km"]
     return pd.DataFrame(found, columns=columns)
