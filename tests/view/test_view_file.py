@@ -251,3 +251,35 @@ def test_open_hands_the_page_to_the_web_browser(tmp_path, monkeypatch, capsys, b
     assert main(["view", str(bump_road), "-o", str(out), "--open"]) == 0
     assert opened == [out.resolve().as_uri()]
     assert f"wrote {out}" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "option", [["--segment", "50"], ["--base-length", "10 m"], ["--threshold", "2 m/km"]]
+)
+def test_a_survey_tables_view_refuses_the_profiles_options(tmp_path, capsys, option):
+    # its segments and IRI are the survey's: an option that would change them is an error,
+    # not silently ignored
+    table = _survey(tmp_path)
+    capsys.readouterr()
+    out = tmp_path / "network.html"
+    assert main(["view", str(table), "-o", str(out), *option]) == 2
+    err = capsys.readouterr().err
+    assert f"{option[0]}: only used when profiles are read, not with a survey table" in err
+    assert not out.exists()
+
+
+def test_the_profiles_options_defaults_are_those_of_the_help(tmp_path, capsys):
+    # without the options: a 100 m segment (0.1 mi with --units us), 25 ft, 160 in/mi, the
+    # same page as with them given
+    import roadprofile as rp
+
+    road = tmp_path / "road.csv"
+    rp.write(rp.synthesize("B", length=400.0, dx=0.25, seed=3), road)
+    pages = []
+    for extra in ([], ["--segment", "100 m", "--base-length", "25 ft", "--threshold",
+                       "160 in/mi"]):
+        out = tmp_path / f"v{len(pages)}.html"
+        assert main(["view", str(road), "-o", str(out), "--title", "t", *extra]) == 0
+        pages.append(out.read_text(encoding="utf-8"))
+    capsys.readouterr()
+    assert pages[0] == pages[1]
