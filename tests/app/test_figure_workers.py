@@ -26,9 +26,10 @@ SRC = Path(__file__).resolve().parents[2] / "src"
 _REPORT = """
 import sys
 sys.path.insert(0, {src!r})
-from roadprofile.app.cli.run import main
+sys.argv = ["roadprofile", "report", "-o", {out!r}]
 {before}
-code = main(["report", "-o", {out!r}])
+from roadprofile.command import main
+code = main()
 print(code, "matplotlib" in sys.modules)
 """
 
@@ -188,3 +189,14 @@ def test_a_bad_number_of_workers_before_parsing_is_left_to_the_command_to_tell(m
     monkeypatch.setenv("ROADPROFILE_FIGURE_WORKERS", "-1")
     figure_workers.start_for(["report"])  # no error here: the command says it, exit 2
     assert not figure_workers._POOL
+
+
+def test_the_command_run_in_another_process_draws_its_figures_there(tmp_path, cli):
+    # a fork server is one per process: the CLI called as a function (as these tests do)
+    # starts none, so that a survey in the same process gets its own
+    from roadprofile.app import figure_workers
+
+    result = cli("report", "-o", tmp_path / "r.html")
+    assert result.code == 0, result.err
+    assert not figure_workers._POOL
+    assert (tmp_path / "r.html").read_text(encoding="utf-8").count("data:image/png") == 7

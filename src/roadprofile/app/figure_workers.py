@@ -1,8 +1,9 @@
 """The report's figures drawn by worker processes, beside the command's analysis.
 
 Beyond its analysis, a report's cost is matplotlib: its import, and the drawing of each
-figure (issue 19). A command that writes a report calls `start` before it reads anything:
-that starts a fork server (`roadprofile.workers`) which imports what a figure needs
+figure (issue 19). For a command line that writes a report, the ``roadprofile`` command
+calls `start` (`start_for`, from `roadprofile.command`) before it even imports the command
+line: that starts a fork server (`roadprofile.workers`) which imports what a figure needs
 (`FIGURE_MODULES`) on the other core, while this process analyses. The report then builds
 its page inside `drawing()`: each figure function marked `deferred` hands its figure to a
 pool of workers forked from that server (started in the background by `start`, warm when
@@ -10,11 +11,13 @@ the analysis ends) and returns an empty dict at once; on leaving the block the d
 filled in with the figures the workers drew, in parallel. The page is the same, byte for
 byte: the same functions draw the figures, from a pickled copy of their arguments.
 
-Without `start` (the library's own `roadprofile.app.report.write`, an in-process test), or
-with ``ROADPROFILE_FIGURE_WORKERS=0``, each figure is drawn where it is asked for. If the
-workers cannot be had (no fork server on the platform, a worker killed, an argument that
-cannot be pickled), the figures not yet drawn are drawn in this process: the report is
-written all the same.
+Without `start` (the library's own `roadprofile.app.report.write`, the command run in
+another program's process, as the tests do), or with ``ROADPROFILE_FIGURE_WORKERS=0``,
+each figure is drawn where it is asked for. Only the command's own process starts the
+workers: a fork server is one per process, and another program (a survey in the same
+process) may want its own. If the workers cannot be had (no fork server on the platform, a
+worker killed, an argument that cannot be pickled), the figures not yet drawn are drawn in
+this process: the report is written all the same.
 """
 
 from __future__ import annotations

@@ -166,7 +166,7 @@ def run_analyze(args: argparse.Namespace) -> ExitStatus:
 
 
         check_folder(args.report)  # told before the work, as survey tells its -o
-        figure_workers.start()  # their imports on the other core, while this one analyses
+        figure_workers.wanted()  # a bad ROADPROFILE_FIGURE_WORKERS told before the work
     analyses, source = _analysis(args, ride=bool(args.report))
     # the report first: if it cannot be written, the one line of error is all the output
     written = _write_report(analyses[0], args.report) if args.report else None
@@ -204,7 +204,7 @@ def run_report(args: argparse.Namespace) -> ExitStatus:
         from roadprofile.io.atomic import check_folder
 
         check_folder(args.view)
-    figure_workers.start()  # their imports on the other core, while this process analyses
+    figure_workers.wanted()  # a bad ROADPROFILE_FIGURE_WORKERS told before the work
     analyses, source = _analysis(args, ride=True)
     view = None
     if args.view is not None:
