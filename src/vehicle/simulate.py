@@ -332,8 +332,8 @@ class _Powers(NamedTuple):
 @functools.lru_cache(maxsize=16)
 def _plan(car: HalfCar, step: float) -> _Plan:
     """The car's modes, its output gains and the recursion's tables at `step`: a car is
-    immutable and simulated again and again (roads, speeds, tracks), and these cost as
-    much as a tenth of a 10 km simulation."""
+    immutable and simulated again and again (roads, speeds, tracks), and these need the
+    eigen-decomposition of its state matrix, the same every time."""
     model = car.state_space()
     modes = _modes(model.A)
     c, d = model.C, model.D

@@ -188,7 +188,7 @@ def test_fuzz_summary():
         print(f"fuzz {command}: {dict(counts)}")
     print(f"fuzz total: {dict(total)}")
     if not total:
-        pytest.skip("the fuzz cases did not run in this session")
+        pytest.skip("the fuzz cases were deselected in this run (-k or -m): nothing to count")
     outcomes = ("successes", "refusals", "partial")
     assert total["runs"] == sum(total[k] for k in outcomes)
     assert total["other"] == 0

@@ -195,6 +195,23 @@ def check_folder(path: str | os.PathLike) -> Path:
     return path
 
 
+def write_page(path: str | os.PathLike, chunks: Iterable[str], *, what: str) -> Path:
+    """Write a page (a report, a viewer) to the file `path`, atomically (`atomic_write`),
+    after `check_folder`; `what` names it in the error for a folder given as `path`.
+
+    Raises
+    ------
+    ProfileError
+        As `check_folder`, or ``"<path>: a directory; expected a file name for the <what>"``;
+        on any error `path` is left as it was.
+    """
+    path = check_folder(path)  # a missing folder: refused, as for every output
+    if path.is_dir():
+        raise ProfileError(f"{path}: a directory; expected a file name for the {what}")
+    atomic_write(path, chunks)
+    return path
+
+
 def _refuse_missing_folder(path: Path, target: Path) -> None:
     directory = target.parent
     if directory.is_dir():

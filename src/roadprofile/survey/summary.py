@@ -22,8 +22,13 @@ def first_tracks(table):
 
 def included(rows):
     """The `rows` that overlap no exclusion (``excluded`` empty)."""
+    return rows[_unmarked(rows)]
+
+
+def _unmarked(rows):
+    # the one rule: a row overlaps no exclusion when its ``excluded`` is empty or missing
     marks = rows["excluded"]
-    return rows[marks.isna() | (marks == "")]
+    return marks.isna() | (marks == "")
 
 
 def weighted_iri(rows) -> float:
@@ -57,8 +62,7 @@ def per_file(table):
 
     road = first_tracks(table)
     length = (road["end_m"] - road["start_m"]).to_numpy(dtype=float)
-    marks = road["excluded"]
-    kept = (marks.isna() | (marks == "")).to_numpy()
+    kept = _unmarked(road).to_numpy()
     iri = road["iri_m_per_km"].to_numpy(dtype=float)
     tracks = road["track"].to_numpy(dtype=object)
     found = []

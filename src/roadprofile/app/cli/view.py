@@ -6,7 +6,7 @@ from __future__ import annotations
 import argparse
 
 from roadprofile.app.cli import exclusions, inputs
-from roadprofile.app.cli.lengths import DISTANCE, SEGMENT, segment_default
+from roadprofile.app.cli.lengths import DISTANCE, segment_default
 from roadprofile.app.cli.option_groups import (
     add_exclusion_options,
     add_pair_options,
@@ -21,9 +21,9 @@ __all__ = ["DEFAULT_OUTPUT", "add_parser", "run"]
 
 #: The file written without -o.
 DEFAULT_OUTPUT = "view.html"
-_BASE_LENGTH = "25 ft"  # the continuous IRI's base length, as `roadprofile smoothness`'s
-_THRESHOLD = "160 in/mi"
-_PROFILE_OPTIONS = ("segment", "base_length", "threshold")
+# the profiles' options: not given, the library's defaults (`roadprofile.view`)
+_PROFILE_OPTIONS = {"segment_length": "--segment", "base_length": "--base-length",
+                    "threshold": "--threshold"}
 
 
 def add_parser(sub) -> argparse.ArgumentParser:
@@ -55,20 +55,20 @@ def add_parser(sub) -> argparse.ArgumentParser:
         "--open", action="store_true", help="open the page in the web browser once written"
     )
     view.add_argument("--title", help="heading of the page (default: the files' names)")
-    # the profiles' options: defaults applied in `run` (None: not given; a survey table,
-    # whose segments are the survey's, refuses them)
+    # None when not given: the library's defaults; a survey table (whose segments are the
+    # survey's) refuses them
     view.add_argument(
-        "--segment", type=DISTANCE, metavar="LENGTH",
+        "--segment", dest="segment_length", type=DISTANCE, metavar="LENGTH",
         help=f"IRI reporting segment (default: {segment_default()})",
     )
     view.add_argument(
         "--base-length", type=DISTANCE, metavar="LENGTH",
-        help=f"base length of the continuous IRI (default: {_BASE_LENGTH})",
+        help="base length of the continuous IRI (default: 25 ft)",
     )
     view.add_argument(
         "--threshold",
         help="localized-roughness threshold of the continuous IRI, with its unit "
-        f"(e.g. '2.5 m/km', '160 in/mi'; set your specification's; default {_THRESHOLD})",
+        "(e.g. '2.5 m/km', '160 in/mi'; set your specification's; default 160 in/mi)",
     )
     add_read_options(view)
     add_pair_options(view)
@@ -94,9 +94,8 @@ def run(args: argparse.Namespace) -> ExitStatus:
                 f"FILE: {tables[0]} is a survey table; give it alone (one network per view)"
             )
         inputs.refuse_read_options(args, "with a survey table")
-        for dest in _PROFILE_OPTIONS:
+        for dest, option in _PROFILE_OPTIONS.items():
             if getattr(args, dest) is not None:
-                option = "--" + dest.replace("_", "-")
                 raise UsageError(
                     f"{option}: only used when profiles are read, not with a survey table "
                     "(its segments and IRI are the survey's)"
@@ -115,9 +114,8 @@ def run(args: argparse.Namespace) -> ExitStatus:
             args.output,
             title=args.title,
             units=args.system,
-            segment_length=SEGMENT.metres[args.system] if args.segment is None else args.segment,
-            base_length=_base_length(args),
-            threshold=_THRESHOLD if args.threshold is None else args.threshold,
+            **{name: getattr(args, name) for name in _PROFILE_OPTIONS
+               if getattr(args, name) is not None},
             pairs=[inputs.pair(args, tracks) for _, _, tracks in files],
         )
     size = Path(output).stat().st_size
@@ -126,11 +124,3 @@ def run(args: argparse.Namespace) -> ExitStatus:
         webbrowser.open(Path(output).resolve().as_uri())
     return ExitStatus.OK
 
-
-def _base_length(args: argparse.Namespace) -> float:
-    """--base-length [m], or its default (`_BASE_LENGTH`)."""
-    if args.base_length is not None:
-        return args.base_length
-    from roadprofile.unitsystem import parse_length
-
-    return parse_length(_BASE_LENGTH, args.system, "distance", parameter="base_length")

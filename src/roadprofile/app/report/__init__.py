@@ -19,7 +19,6 @@ from roadprofile.app.analysis import AVERAGE, SURVEY_FIELDS
 from roadprofile.app.report import ride, sections, smoothness
 from roadprofile.app.report.cells import FOLD_ROWS, METRIC_NAMES, Cell, Row, track_text
 from roadprofile.app.report.figures import DPI
-from roadprofile.profile import ProfileError
 
 __all__ = [
     "DPI",
@@ -60,7 +59,7 @@ def environment():
 
     The compiled templates are kept in Jinja2's per-user cache directory (keyed by the
     template's source, so an edited template is compiled again): compiling them takes
-    about 0.1 s, a tenth of what the report adds to the analysis.
+    about 0.1 s, which a report would otherwise pay each time.
     """
     import jinja2
 
@@ -217,10 +216,6 @@ def write(analysis, path: str | Path, *, view: str | None = None) -> Path:
     ProfileError
         If the directory of `path` does not exist or `path` is a directory.
     """
-    from roadprofile.io.atomic import atomic_write, check_folder
+    from roadprofile.io.atomic import write_page
 
-    path = check_folder(path)  # a missing folder: refused, as for every output
-    if path.is_dir():
-        raise ProfileError(f"{path}: a directory; expected a file name for the report")
-    atomic_write(path, _chunks(analysis, view))
-    return path
+    return write_page(path, _chunks(analysis, view), what="report")

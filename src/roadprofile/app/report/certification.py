@@ -17,7 +17,6 @@ from typing import Any
 from roadprofile.app.report import certification_figures as figures
 from roadprofile.app.report import environment
 from roadprofile.app.report.cells import Row, data_table, fixed, number_cell, text_cell, track_text
-from roadprofile.profile import ProfileError
 
 __all__ = ["SECTIONS", "TEMPLATE", "TITLE", "context", "render", "write"]
 
@@ -212,10 +211,6 @@ def write(
         If the folder of `path` does not exist or `path` is a directory; on any error
         `path` is left as it was.
     """
-    from roadprofile.io.atomic import atomic_write, check_folder
+    from roadprofile.io.atomic import write_page
 
-    path = check_folder(path)  # a missing folder: refused, as for every output
-    if path.is_dir():
-        raise ProfileError(f"{path}: a directory; expected a file name for the report")
-    atomic_write(path, _chunks(results, sources=sources, notes=notes))
-    return path
+    return write_page(path, _chunks(results, sources=sources, notes=notes), what="report")

@@ -46,13 +46,9 @@ def _entries(sources, read_options: Mapping) -> list:
 
 
 def _write(html: str, path) -> Path:
-    from roadprofile.io.atomic import atomic_write, check_folder
+    from roadprofile.io.atomic import write_page
 
-    path = check_folder(path)
-    if path.is_dir():
-        raise ProfileError(f"{path}: a directory; expected a file name for the view")
-    atomic_write(path, [html])
-    return path
+    return write_page(path, [html], what="view")
 
 
 def view_files(
