@@ -294,11 +294,11 @@ def _named_window(window: Any, nperseg: int) -> np.ndarray:
 
 
 def _made_window(window: Any, nperseg: int) -> np.ndarray:
-    from scipy import signal
+    from roadprofile.tapers import taper
 
     expected = "a scipy.signal.get_window name such as 'hann' or 'boxcar'"
     with refused(window, "window", expected):
-        return signal.get_window(window, nperseg)
+        return taper(window, nperseg)
 
 
 # whether `psd`'s Welch estimates of the current `welch_at_once` block run in numpy at once

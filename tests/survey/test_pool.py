@@ -23,11 +23,59 @@ def test_the_workers_start_from_a_fork_server_safe_with_threads():
 
 
 def test_a_worker_has_the_library_imported_before_its_first_file():
-    modules = ("scipy.signal", "pandas", "roadprofile.survey.work", "roadprofile.iso8608")
+    modules = ("scipy.special", "pandas", "roadprofile.survey.work", "roadprofile.iso8608")
     assert set(modules) <= set(WORKER_MODULES)
     with new_pool(2) as pool:
         found = pool.submit(eval, IMPORTED.format(modules=modules)).result()
     assert found == [True] * len(modules)
+
+
+#: run in a fresh interpreter: import WORKER_MODULES, survey a file, print what it added
+SURVEY_ONE_FILE = """
+import importlib, json, sys
+from roadprofile.survey.startup import WORKER_MODULES
+for name in WORKER_MODULES:
+    importlib.import_module(name)
+before = set(sys.modules)
+from roadprofile.survey.work import survey_file
+options = {"segment_length": 100.0, "class_window": 1000.0, "read_options": {},
+           "source": "road", "start_m": 0.0, "channels": None, "section": None,
+           "lane": None, "direction": None, "exclusions": None, "exclusions_from": None}
+rows = survey_file(sys.argv[1], options)
+added = sorted(set(sys.modules) - before)
+print(json.dumps({"error": rows[0].get("error"), "rows": len(rows), "added": added,
+                  "signal": "scipy.signal" in sys.modules, "stats": "scipy.stats" in sys.modules}))
+"""
+
+
+def test_surveying_a_file_imports_nothing_the_workers_did_not_preload(tmp_path):
+    """Every module a file's survey needs is in WORKER_MODULES (else each worker would import
+    it on its first file), and neither scipy.signal nor scipy.stats is needed at all: they
+    were most of the workers' start (issue 19)."""
+    import json
+    import subprocess
+    import sys
+
+    import numpy as np
+
+    import roadprofile as rp
+
+    rng = np.random.default_rng(3)
+    left = rp.Profile(np.cumsum(rng.standard_normal(8001)) * 1e-3, dx=0.25, name="LEFT")
+    right = rp.Profile(np.cumsum(rng.standard_normal(8001)) * 1e-3, dx=0.25, name="RIGHT")
+    path = tmp_path / "road.erd"
+    rp.write([left, right], path)
+    done = subprocess.run(
+        [sys.executable, "-c", SURVEY_ONE_FILE, str(path)],
+        capture_output=True,
+        text=True,
+        check=True,
+    )
+    found = json.loads(done.stdout.strip().splitlines()[-1])
+    assert found["error"] is None and found["rows"] == 2 * 20
+    assert not found["signal"] and not found["stats"]
+    heavy = ("numpy", "pandas", "scipy", "pyarrow", "roadprofile", "statsmodels")
+    assert [m for m in found["added"] if m.split(".")[0] in heavy] == []
 
 
 def test_the_watchdog_initializer_still_runs_in_each_worker():

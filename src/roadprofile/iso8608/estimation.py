@@ -12,6 +12,7 @@ import numpy as np
 
 from roadprofile.iso8608.classtable import N0, W
 from roadprofile.spectrum import Spectrum
+from roadprofile.tapers import taper
 
 # the window leakage between FFT-grid values: lags considered, and a correlation^2 so small
 # that it is left out (a Hann window has 4/9 at one bin, 1/36 at two, then nothing)
@@ -25,6 +26,8 @@ _NEGLIGIBLE = 1e-6
 _PAD = 32
 _EXACT_BINS = 64
 _REACH = 32
+# the longest zero-padded FFT `_dft_at` takes (points); above, a chirp z-transform
+_MAX_PADDED_FFT = 2**21
 _OUTSIDE_SHARE = 0.01
 # the detrending of each segment: the polynomial degrees it removes
 _DETREND_TERMS = {"constant": 1, "linear": 2, False: 0}
@@ -142,9 +145,7 @@ def _spectral_windows(name: str, size: int, detrend: Any) -> tuple[np.ndarray, n
 
     Scaled so that a flat spectrum gives 1: ``sum over u of |G_k|^2 / (N sum w^2 _PAD)``.
     """
-    from scipy import signal
-
-    window = signal.get_window(name, size)
+    window = taper(name, size)
     t = np.arange(size) - 0.5 * (size - 1)
     terms = _DETREND_TERMS[detrend]
     basis = np.linalg.qr(np.vander(t / size, terms, increasing=True))[0] if terms else None
@@ -153,10 +154,8 @@ def _spectral_windows(name: str, size: int, detrend: Any) -> tuple[np.ndarray, n
     u = np.arange(-span * _PAD, span * _PAD + 1) / _PAD
 
     def response(values: np.ndarray, lo: float, hi: float) -> np.ndarray:
-        # sum_t x_t exp(-2 pi i u t / N) at u = lo..hi bins by 1/_PAD: a chirp z-transform,
-        # without the FFT of _PAD N points a periodogram of a long profile would need
-        points = int(round((hi - lo) * _PAD)) + 1
-        return signal.zoom_fft(values, [lo, hi], m=points, fs=size, endpoint=True, axis=0)
+        # sum_t x_t exp(-2 pi i u t / N) at u = lo..hi bins by 1/_PAD
+        return _dft_at(values, size, lo, hi)
 
     k = np.arange(bins + 1)[:, None]
     shifted = response(window, -span, span + bins)  # the window at u + k
@@ -168,6 +167,25 @@ def _spectral_windows(name: str, size: int, detrend: Any) -> tuple[np.ndarray, n
         g -= weights @ polys.T
     out = np.abs(g) ** 2 / (size * np.dot(window, window) * _PAD)
     return u, out
+
+
+def _dft_at(values: np.ndarray, size: int, lo: int, hi: int) -> np.ndarray:
+    """``sum_t x_t exp(-2 pi i u t / size)`` at ``u = lo .. hi`` by ``1/_PAD`` (rows), for
+    each column of `values` (``size`` rows, or a vector).
+
+    The FFT of the ``_PAD size`` points of `values` padded with zeros, at those bins (a
+    negative ``u`` is bin ``_PAD size + u _PAD``); for a long window (a periodogram of a
+    long profile), where that FFT would be large, a chirp z-transform of just those
+    bins (`scipy.signal.zoom_fft`). Both are the same sums, to rounding.
+    """
+    points = int(round((hi - lo) * _PAD)) + 1
+    padded = _PAD * size
+    if padded <= _MAX_PADDED_FFT:
+        spectrum = np.fft.fft(values, n=padded, axis=0)
+        return spectrum[(np.arange(points) + lo * _PAD) % padded]
+    from scipy import signal
+
+    return signal.zoom_fft(values, [lo, hi], m=points, fs=size, endpoint=True, axis=0)
 
 
 def estimator_of(spectrum: Spectrum) -> Estimator | None:
@@ -194,10 +212,8 @@ def estimator_of(spectrum: Spectrum) -> Estimator | None:
 
 @lru_cache(maxsize=64)
 def _estimator(window_name, nperseg, n_segments, overlap, segment_length, detrend):
-    from scipy import signal
-
     try:
-        window = signal.get_window(window_name, nperseg)
+        window = taper(window_name, nperseg)
     except (TypeError, ValueError):
         return None
     # the segment step as roadprofile.psd sets it

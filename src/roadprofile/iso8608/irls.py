@@ -63,9 +63,10 @@ class GlmFit:
 
 @lru_cache(maxsize=8)
 def _normal_quantile(p: float) -> float:
-    from scipy import stats
+    # scipy.stats.norm.ppf is special.ndtri, bit for bit, without importing scipy.stats
+    from scipy import special
 
-    return float(stats.norm.ppf(p))
+    return float(special.ndtri(p))
 
 
 def _variance(mu: np.ndarray) -> np.ndarray:

@@ -23,16 +23,19 @@ _MAX_ITERATIONS = 50
 
 @lru_cache(maxsize=1)
 def _z() -> float:
-    from scipy import stats
+    # scipy.stats.norm.ppf is this function (bit for bit); scipy.stats costs a survey's
+    # workers a large share of their start to import
+    from scipy import special
 
-    return float(stats.norm.ppf(0.5 + _CONFIDENCE / 2.0))
+    return float(special.ndtri(0.5 + _CONFIDENCE / 2.0))
 
 
 @lru_cache(maxsize=256)
 def _t(dof: int) -> float:
-    from scipy import stats
+    # scipy.stats.t.ppf(p, dof) is special.stdtrit(dof, p), bit for bit (as `_z`)
+    from scipy import special
 
-    return float(stats.t.ppf(0.5 + _CONFIDENCE / 2.0, dof))
+    return float(special.stdtrit(dof, 0.5 + _CONFIDENCE / 2.0))
 
 
 def _sandwich_interval(result, exog: np.ndarray, covariance: np.ndarray) -> np.ndarray:

@@ -17,6 +17,7 @@ import numpy as np
 from roadprofile import checks
 from roadprofile.checks import checked_profile, positive, whole_samples
 from roadprofile.profile import Profile, ProfileError
+from roadprofile.recursion import first_order
 
 __all__ = [
     "BASE_LENGTH_M",
@@ -34,6 +35,7 @@ __all__ = [
     "overlap",
     "parameters",
     "run",
+    "modes",
     "sections",
     "segment_means",
     "shared_runs",
@@ -189,32 +191,59 @@ def exact_discretisation(
 
 
 @lru_cache(maxsize=32)
-def sections(
+def modes(
     dt: float, car: tuple[float, float, float, float] = _GOLDEN
-) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
-    """The exact discrete quarter car, slope in, Z1 - Z3 out, as real 1st/2nd-order filters.
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The exact discrete quarter car, slope in, Z1 - Z3 out, as independent modes.
 
     ``expm`` of ``[[A, B], [0, 0]] dt`` gives ST and PR (`exact_discretisation`). In the
     eigenbasis of A, ``A = V diag(s) V^-1``, the system splits into independent modes
     ``q[i] = lam q[i-1] + g u[i]`` with the exact eigenvalue ``lam = exp(s dt)`` of ST, the
     input ``g = V^-1 PR``, and the share ``c q`` of Z1 - Z3 with ``c`` the output row times
-    V. A complex-conjugate pair is the real 2nd-order filter ``2 Re(c g / (1 - lam z^-1))``;
-    a real pole (an overdamped mode, possible for other cars than the Golden Car, whose two
-    pairs are body bounce and wheel hop) a real 1st-order one. Returns (numerator,
-    denominator) per section, for `scipy.signal.lfilter`; well conditioned for small dx,
-    where one 4th-order polynomial would not be.
+    V. A complex-conjugate pair contributes ``2 Re(c q)`` (one mode of the pair is kept,
+    weight 2); a real pole (an overdamped mode, possible for other cars than the Golden
+    Car, whose two pairs are body bounce and wheel hop) ``c q`` (weight 1).
+
+    Returns
+    -------
+    lam : numpy.ndarray
+        ``exp(s dt)`` of each mode kept, complex.
+    gain : numpy.ndarray
+        ``c g`` of each mode: the forcing is ``gain u``.
+    weight : numpy.ndarray
+        2.0 for a pair, 1.0 for a real mode. Read-only, cached.
     """
     a, _ = ode(car)
     poles, vec = np.linalg.eig(a)
     _, pr = exact_discretisation(dt, car)
     gain, share = np.linalg.solve(vec, pr), OUTPUT @ vec
+    kept = [j for j, pole in enumerate(poles) if pole.imag >= 0]
+    lam = np.exp(poles[kept] * dt)
+    cg = share[kept] * gain[kept]
+    cg[poles[kept].imag == 0] = cg[poles[kept].imag == 0].real
+    weight = np.where(poles[kept].imag > 0, 2.0, 1.0)
+    for table in (lam, cg, weight):
+        table.flags.writeable = False
+    return lam, cg, weight
+
+
+@lru_cache(maxsize=32)
+def sections(
+    dt: float, car: tuple[float, float, float, float] = _GOLDEN
+) -> tuple[tuple[np.ndarray, np.ndarray], ...]:
+    """The exact discrete quarter car (`modes`) as real 1st/2nd-order filters.
+
+    A complex-conjugate pair is the real 2nd-order filter ``2 Re(c g / (1 - lam z^-1))``,
+    a real pole a real 1st-order one. Returns (numerator, denominator) per section, as
+    `scipy.signal.lfilter` and `scipy.signal.freqz` take them; well conditioned for small
+    dx, where one 4th-order polynomial would not be.
+    """
     result = []
-    for j, pole in enumerate(poles):
-        lam, cg = np.exp(pole * dt), share[j] * gain[j]
-        if pole.imag > 0:
+    for lam, cg, weight in zip(*modes(dt, car), strict=True):
+        if weight == 2.0:
             num = np.array([2.0 * cg.real, -2.0 * (cg * np.conj(lam)).real])
             result.append((num, np.array([1.0, -2.0 * lam.real, abs(lam) ** 2])))
-        elif pole.imag == 0:
+        else:
             result.append((np.array([cg.real]), np.array([1.0, -lam.real])))
     return tuple(result)
 
@@ -262,11 +291,11 @@ def simulate(
     ASTM E1926 / WTP-46: the slope over the base, ``s[i] = (y[i+k] - y[i]) / (k dx)`` (the
     slope of the moving average); the state starts at Z1 = Z3 = slope over the first 11 m,
     Z2 = Z4 = 0; it is advanced exactly for a slope held over each step. The recursion is
-    linear and time invariant, so it runs as real `scipy.signal.lfilter` sections in
-    parallel (compiled code; see `sections`): as accurate as the plain 4x4 loop with ST and
-    PR. The initial state (s0, 0, s0, 0) is the car at rest relative to a road of constant
-    slope s0, whose output is 0: so running from it equals running from rest on the slopes
-    minus s0.
+    linear and time invariant, so it runs as independent modes (`modes`), each a
+    first-order recursion run in numpy (`roadprofile.recursion.first_order`): as accurate
+    as the plain 4x4 loop with ST and PR (tests/test_recursion.py). The initial state
+    (s0, 0, s0, 0) is the car at rest relative to a road of constant slope s0, whose
+    output is 0: so running from it equals running from rest on the slopes minus s0.
 
     References
     ----------
@@ -283,12 +312,10 @@ def simulate(
     k = base_samples(base_length, profile.dx)
     z = profile.elevation
     slope = (z[k:] - z[:-k]) / (k * profile.dx)  # = slope of the moving average
-    out = np.zeros(slope.size)
-    from scipy.signal import lfilter
-
-    for num, den in sections(profile.dx / speed, car):
-        out += lfilter(num, den, slope - s0)
-    return out, k
+    lam, gain, weight = modes(profile.dx / speed, car)
+    # each mode q[i] = lam q[i-1] + gain u[i]: the recursion on u, its gain applied after
+    response = first_order(lam, np.subtract(slope, s0))
+    return ((weight * gain) @ response).real, k
 
 
 def base_samples(base_length: float, dx: float) -> int:

@@ -16,22 +16,27 @@ __all__ = ["WORKER_MODULES", "start_workers_early", "start_workers_for", "worker
 
 #: What a worker imports to survey a file, imported once by the fork server, so that every
 #: worker starts warm (its first file costs what its others do). The fork server imports
-#: `roadprofile.lifeline` first: it dies with the survey's process.
+#: `roadprofile.lifeline` first: it dies with the survey's process. Not `scipy.signal` nor
+#: `scipy.stats`: a survey needs neither (`roadprofile.recursion`, `roadprofile.tapers`),
+#: and they were most of the workers' start (tests/survey/test_pool.py).
 WORKER_MODULES = (
     "numpy",
     "pandas",
-    "scipy.signal",
+    "scipy.linalg",
+    "scipy.special",
     "roadprofile",
     "roadprofile.gaps",
     "roadprofile.io.erd",
     "roadprofile.io.fastparse",
     "roadprofile.iso8608",
+    "roadprofile.recursion",
     "roadprofile.segments",
     "roadprofile.smoothness.iri",
     "roadprofile.smoothness.quartercar",
     "roadprofile.smoothness.ridenumber",
     "roadprofile.spectrum",
     "roadprofile.survey.work",
+    "roadprofile.tapers",
 )
 
 
