@@ -34,6 +34,7 @@ import os
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -264,10 +265,36 @@ class ChildRun:
     report: dict | None
 
 
+#: Where a benchmark's child processes keep the bytecode of what they import
+PYCACHE = Path(tempfile.gettempdir()) / "roadprofile-bench-pycache"
+
+
 def python_env(path: Iterable[str] | None = None, **variables: str) -> dict[str, str]:
-    """This environment with ``PYTHONPATH`` set to `path` (default: this ``sys.path``)."""
+    """This environment with ``PYTHONPATH`` set to `path` (default: this ``sys.path``), for
+    a child process that runs as an installed package does: with its bytecode.
+
+    ``pip install .`` compiles the package; a checkout's ``src`` has no bytecode, and a
+    shell with ``PYTHONDONTWRITEBYTECODE`` never writes it, so each cold run would compile
+    every module it imports again (0.3-0.5 s of a survey's or a report's start). The
+    bytecode goes to `PYCACHE` (``PYTHONPYCACHEPREFIX``); the first, untimed run of a case
+    writes it.
+    """
     path = sys.path if path is None else path
-    return {**os.environ, "PYTHONPATH": os.pathsep.join(str(p) for p in path), **variables}
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p) for p in path)}
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = str(PYCACHE)
+    return {**env, **variables}
+
+
+def compile_sources(*sources: str | Path) -> None:
+    """Write the bytecode of the modules under `sources` (``src`` folders) to `PYCACHE`, as
+    ``pip install .`` does for an installed package, so that no timed run compiles them."""
+    subprocess.run(
+        [sys.executable, "-m", "compileall", "-q", *map(str, sources)],
+        env=python_env(),
+        check=True,
+        stdout=subprocess.DEVNULL,
+    )
 
 
 def run_child(

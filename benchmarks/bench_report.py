@@ -25,11 +25,10 @@ import sys
 import tempfile
 from pathlib import Path
 
-from _harness import RSS_CHILD_MAXRSS, exit_status, parse_args, run_child
+from _harness import RSS_CHILD_MAXRSS, exit_status, parse_args, python_env, run_child
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 GOAL_EXTRA_S = 1.0
-PYCACHE = Path(tempfile.gettempdir()) / "roadprofile-bench-report-pycache"
 
 
 def cases(out: Path) -> dict[str, list[str]]:
@@ -40,9 +39,7 @@ def cases(out: Path) -> dict[str, list[str]]:
 
 
 def environment(src: Path) -> dict[str, str]:
-    env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(PYCACHE))
-    env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed package has its bytecode
-    return env
+    return python_env([str(src)])  # with its bytecode, as an installed package
 
 
 def run_once(argv: list[str], src: Path) -> tuple[float, float, float]:

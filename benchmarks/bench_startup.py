@@ -31,15 +31,13 @@ import re
 import statistics
 import subprocess
 import sys
-import tempfile
 from collections import defaultdict
 from pathlib import Path
 
-from _harness import RSS_CHILD_MAXRSS, parse_args, run_child
+from _harness import RSS_CHILD_MAXRSS, parse_args, python_env, run_child
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 GOAL_ANALYZE_S = 1.0
-PYCACHE = Path(tempfile.gettempdir()) / "roadprofile-bench-startup-pycache"
 # the third-party modules `roadprofile analyze` imports (its own imports, and statsmodels'
 # normality tests and OLS; statsmodels itself imports scipy.stats, .linalg, .optimize, ...)
 STATSMODELS = (
@@ -75,9 +73,7 @@ def floors() -> dict[str, list[str]]:
 
 
 def environment(src: Path) -> dict[str, str]:
-    env = dict(os.environ, PYTHONPATH=str(src), PYTHONPYCACHEPREFIX=str(PYCACHE))
-    env.pop("PYTHONDONTWRITEBYTECODE", None)  # an installed package has its bytecode
-    return env
+    return python_env([str(src)])  # with its bytecode, as an installed package
 
 
 def breakdown(src: Path) -> dict[str, float]:

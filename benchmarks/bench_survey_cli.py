@@ -27,6 +27,9 @@ they run). CPU: the command's own (``os.wait4``) and its workers' (``/proc``, sa
 ``--src DIR`` (repeatable) runs the CLI cases of another checkout's ``src`` too, in the same
 rounds (e.g. a ``git worktree`` of an older commit), for a before/after under the same load.
 
+Every child runs with its bytecode, as an installed package does (`_harness.python_env`,
+`_harness.compile_sources`).
+
 Run: ``python benchmarks/bench_survey_cli.py [--repeats 3] [--files 500] [--src DIR]``;
 quick: ``python benchmarks/bench_survey_cli.py --quick`` (20 files, one round).
 """
@@ -43,7 +46,7 @@ import time
 from pathlib import Path
 
 import bench_survey
-from _harness import Table, exit_status, parse_args, python_env
+from _harness import Table, compile_sources, exit_status, parse_args, python_env
 from bench_survey import Tree
 
 GOAL_S, GOAL_FLOOR, GOAL_SPEED_UP = 4.0, 3.0, 1.8
@@ -152,6 +155,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--src", type=Path, action="append", default=[],
                         help="another checkout's src whose CLI to time alongside")
     args = parse_args(parser, argv, "20 files, one round", files=20, repeats=1)
+    compile_sources(Path(__file__).resolve().parents[1] / "src", *args.src)
     start = time.perf_counter()
     paths = bench_survey.network(args.files)
     folder = bench_survey.folder_of(args.files)

@@ -314,8 +314,14 @@ def simulate(
     slope = (z[k:] - z[:-k]) / (k * profile.dx)  # = slope of the moving average
     lam, gain, weight = modes(profile.dx / speed, car)
     # each mode q[i] = lam q[i-1] + gain u[i]: the recursion on u, its gain applied after
+    # as Re(c q) = Re c Re q - Im c Im q, elementwise (a complex product through BLAS can
+    # hand 8,000 samples to threads: milliseconds on a busy machine)
     response = first_order(lam, np.subtract(slope, s0))
-    return ((weight * gain) @ response).real, k
+    out = np.zeros(slope.size)
+    for c, q in zip((weight * gain).tolist(), response, strict=True):
+        out += c.real * q.real
+        out -= c.imag * q.imag
+    return out, k
 
 
 def base_samples(base_length: float, dx: float) -> int:
