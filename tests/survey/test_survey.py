@@ -219,6 +219,29 @@ def test_a_spoilt_part_is_no_part_and_its_file_is_surveyed_again(network, tmp_pa
     pd.testing.assert_frame_equal(again, first, check_exact=True)
 
 
+def test_a_part_keeps_odd_floats_and_refuses_what_is_not_one_of_its_format(tmp_path):
+    from roadprofile.survey.table import frame, read_part, write_part
+
+    odd = [0.1, -0.0, 5e-324, 1.7976931348623157e308, float("nan"), 1 / 3]
+    rows = []
+    for i, value in enumerate(odd):
+        row = {c: (None if c in TEXT_COLUMNS else value) for c in COLUMNS}
+        row.update(source="r\udcff.erd", track="LEFT", iso8608_class="B" if i else None)
+        rows.append(row)
+    path = tmp_path / "part.json"
+    write_part(path, rows)
+    back = frame(read_part(path))
+    pd.testing.assert_frame_equal(back, frame(rows), check_exact=True)
+    assert np.signbit(back["iri_m_per_km"].to_numpy()[1])  # -0.0 stays -0.0
+    document = json.loads(path.read_text())
+    document["numbers"] = document["numbers"][:-8]  # bytes missing
+    path.write_text(json.dumps(document))
+    assert read_part(path) is None
+    legacy = {"columns": list(COLUMNS), "rows": [[row[c] for c in COLUMNS] for row in rows]}
+    path.write_text(json.dumps(legacy))  # the format of earlier versions: surveyed again
+    assert read_part(path) is None
+
+
 def test_a_part_is_of_its_options_so_other_options_recompute(network, tmp_path):
     folder, _ = network
     parts = tmp_path / "parts"

@@ -4,6 +4,7 @@ and reading, the per-file parts that ``--resume`` picks up, and its US customary
 
 from __future__ import annotations
 
+import base64
 import hashlib
 import io
 import json
@@ -186,13 +187,18 @@ def has_pyarrow() -> bool:
     return True
 
 
+#: The number columns of a part, in `COLUMNS` order (the others are `TEXT_COLUMNS`).
+_PART_NUMBERS = tuple(column for column in COLUMNS if column not in TEXT_COLUMNS)
+_PART_FORMAT = "roadprofile-survey-part/2"
+
+
 def write_part(path: Path, rows: list[dict]) -> None:
     """Write the rows of one file as a part, atomically (as `write_table`).
 
-    A part is the rows as JSON (by `COLUMNS`, a list of the values of each row): a few
-    kilobytes written in tens of microseconds, where a Parquet part of its own cost a few
-    milliseconds of the survey's process per file. Floats keep every bit (their shortest
-    repr), NaN is ``NaN``, a lone surrogate of a file name ``\\udcNN``.
+    A part is a small JSON file: the text columns as lists, the number columns as the
+    little-endian float64 bytes of a rows x columns array (base64), which keep every bit
+    and cost microseconds, where formatting each float as JSON text cost a third of a
+    millisecond a file in the survey's process.
 
     Atomic but not flushed to disk (``durable=False``): two ``fsync`` per file cost 3-20
     ms of the survey's process each, more than the file's survey, and a part a power cut
@@ -200,26 +206,46 @@ def write_part(path: Path, rows: list[dict]) -> None:
     What killed writers left in the folder is not looked for here: the survey does it
     once, as it opens the folder (a sweep per part read the whole folder each time).
     """
-    values = [[row.get(column) for column in COLUMNS] for row in rows]
-    text = json.dumps({"columns": list(COLUMNS), "rows": values}, ensure_ascii=True)
+    numbers = _floats([[row.get(column) for column in _PART_NUMBERS] for row in rows])
+    document = {
+        "format": _PART_FORMAT,
+        "columns": list(COLUMNS),
+        "rows": len(rows),
+        "text": {column: [row.get(column) for row in rows] for column in TEXT_COLUMNS},
+        "numbers": base64.b64encode(numbers.astype("<f8").tobytes()).decode("ascii"),
+    }
+    text = json.dumps(document, ensure_ascii=True)
     # the folder is swept once, by the survey that opens it (`roadprofile.io.atomic.sweep_stale`)
     atomic_write_bytes(path, text.encode("ascii"), durable=False, sweep=False)
 
 
 def read_part(path: Path) -> list[dict] | None:
-    """The rows of a part at `path`, or None if there is none (or it is not one)."""
+    """The rows of a part at `path`, or None if there is none (or it is not one: another
+    version's, truncated, or not a part at all; its file is then surveyed again)."""
     try:
         found = json.loads(path.read_bytes())
     except FileNotFoundError:
         return None
     except (OSError, ValueError):  # unreadable, or not a part: the file is surveyed again
         return None
-    if not isinstance(found, dict) or found.get("columns") != list(COLUMNS):
+    if (
+        not isinstance(found, dict)
+        or found.get("format") != _PART_FORMAT
+        or found.get("columns") != list(COLUMNS)
+    ):
         return None
     try:
-        rows = [dict(zip(COLUMNS, values, strict=True)) for values in found["rows"]]
-    except (TypeError, ValueError):
+        count = int(found["rows"])
+        raw = base64.b64decode(found["numbers"], validate=True)
+        numbers = np.frombuffer(raw, dtype="<f8").reshape(count, len(_PART_NUMBERS))
+        text = {column: list(found["text"][column]) for column in TEXT_COLUMNS}
+        if any(len(values) != count for values in text.values()):
+            return None
+    except (KeyError, TypeError, ValueError):
         return None
+    columns = {**text, **dict(zip(_PART_NUMBERS, numbers.T.tolist(), strict=True))}
+    ordered = (columns[column] for column in COLUMNS)
+    rows = [dict(zip(COLUMNS, values, strict=True)) for values in zip(*ordered, strict=True)]
     return frame(rows).to_dict("records")
 
 
