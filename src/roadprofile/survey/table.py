@@ -315,9 +315,10 @@ def _text_cells(table):
     for column in TEXT_COLUMNS:
         if column in table.columns:
             values = table[column].tolist()
-            cells = [table_text(v) if isinstance(v, str) else v for v in values]
-            if cells != values:
-                changed[column] = cells
+            # a column repeats a few texts (a file's name on each of its rows): each once
+            cells = {v: table_text(v) for v in set(values) if isinstance(v, str)}
+            if any(cell != text for text, cell in cells.items()):
+                changed[column] = [cells.get(v, v) if isinstance(v, str) else v for v in values]
     return table.assign(**changed) if changed else table
 
 
