@@ -204,21 +204,22 @@ def simulate(
             parameter="profile",
         )
 
-    # the outputs, then the road slopes after t_j (the state convention: front, rear);
-    # the road heights are the last two outputs, so the road is the last four rows
-    store = np.empty((len(OUTPUTS) + 2, count))
-    outputs, slopes = store[: len(OUTPUTS)], store[len(OUTPUTS) :]
-    jumps = np.empty((2, count))  # the slope changes per output (front, rear)
+    # the outputs, then the road slopes after t_j and the slope changes per output (the
+    # state convention: front, rear); the road heights are the last two outputs, so the
+    # road is the last six rows
+    store = np.empty((len(OUTPUTS) + 4, count))
+    outputs = store[: len(OUTPUTS)]
+    slopes, jumps = store[len(OUTPUTS) : len(OUTPUTS) + 2], store[len(OUTPUTS) + 2 :]
     grid = _Grid(profile.elevation, speed / profile.dx, step, count)
     roads = tuple(
         grid.road(offset / profile.dx, outputs[wheel - 2], slopes[wheel], jumps[wheel])
         for wheel, offset in enumerate((wheelbase, 0.0))
     )
-    _outputs(car, step, roads, jumps, store)
+    _outputs(car, step, roads, store)
     times = np.arange(count, dtype=float)  # j * step, as float: the same numbers as
     times *= step  # step * arange(count), without its slow integer-to-float product
     frame = pd.DataFrame(
-        outputs.T, index=pd.Index(times, name="time_s"), columns=list(OUTPUTS), copy=False
+        outputs.T, index=pd.Index(times, name="time_s", copy=False), columns=list(OUTPUTS), copy=False
     )
     frame.attrs = {"speed_kmh": float(speed_kmh), "dt_s": step, "profile": profile.name}
     if tyre.model != POINT:  # point contact keeps today's attrs
@@ -315,8 +316,11 @@ class _Plan(NamedTuple):
     model: StateSpaceModel
     modes: _Modes
     beta: np.ndarray  # V^-1 B of the road heights, modes x wheels
-    modal_gains: np.ndarray  # outputs but the road x (Re G, Im G interleaved per mode)
-    road_gains: np.ndarray  # outputs but the road x (r front, rear, r' front, rear)
+    # outputs but the road x (Re H, Im H interleaved per mode, then r front, rear): the
+    # columns of a block's operand
+    gains: np.ndarray
+    slope_terms: tuple  # the nonzero gains of r' in D: (output row, store row, gain)
+    slope_gain: np.ndarray  # per mode: the forcing per m/s of slope after t_j, over beta
     block: int  # output steps per block of the recursion and the products (at most)
 
 
@@ -336,73 +340,96 @@ def _plan(car: HalfCar, step: float) -> _Plan:
     eigen-decomposition of its state matrix, the same every time."""
     model = car.state_space()
     modes = _modes(model.A)
-    c, d = model.C, model.D
     lam = modes.lam
     beta = modes.rows @ model.B[:, :2]
-    kappa = (c @ modes.vectors) * (modes.weight / lam**2)
+    kappa = (model.C @ modes.vectors) * (modes.weight / lam)
     rows = len(OUTPUTS) - 2  # the road heights are outputs as they are
     modal_gains = np.empty((rows, 2 * lam.size))
     modal_gains[:, 0::2] = kappa.real[:rows]
     modal_gains[:, 1::2] = -kappa.imag[:rows]
-    road_gains = np.hstack([d[:, :2] - (kappa * lam) @ beta, d[:, 2:] - kappa @ beta]).real
-    road_gains = np.ascontiguousarray(road_gains[:rows])
-    block = max(1, _GEMM_WORK // modal_gains.size)
-    plan = _Plan(model, modes, beta, modal_gains, road_gains, block)
-    for table in (*plan.model, *plan.modes, plan.modal_gains, plan.road_gains):
+    # the static gains of the outputs to the road heights: analytically nonzero only for
+    # the positions, elsewhere the rounding of the modal sum, which is kept: it cancels
+    # the same rounding in Re(kappa H)
+    static = (model.D[:rows, :2] - kappa[:rows] @ beta).real
+    gains = np.hstack([modal_gains, static])
+    slope_terms = tuple(
+        (int(row), rows + 2 + int(column), float(model.D[row, 2 + column]))
+        for row, column in zip(*np.nonzero(model.D[:rows, 2:]))
+    )
+    block = max(1, _GEMM_WORK // gains.size)
+    plan = _Plan(model, modes, beta, gains, slope_terms, step * _phi1(lam * step), block)
+    for table in (*plan.model, *plan.modes, plan.gains, plan.slope_gain):
         table.flags.writeable = False  # shared by every later call
     return plan
 
 
-def _outputs(car: HalfCar, step: float, roads, jumps, store) -> None:
+def _outputs(car: HalfCar, step: float, roads, store) -> None:
     """Fill the first rows of `store` with the outputs ``y(t_j)``, rows `OUTPUTS`, exact
-    for the piecewise-linear road. Its last four rows already hold the road heights
-    (front, rear: the last two outputs) and slopes after ``t_j`` (front, rear).
+    for the piecewise-linear road. Its last six rows already hold the road heights
+    (front, rear: the last two outputs), the slopes after ``t_j`` and the slope changes
+    per output (front, rear).
 
-    In the eigenbasis (see `simulate`) ``y = Re(kappa G) - Re(kappa lambda beta) r
-    - Re(kappa beta) r' + D u`` with ``kappa = C V / lambda^2``; only ``G`` needs a
-    recursion over the grid (`_Recursion`). Block by block (at most `_GEMM_WORK`
-    multiply-adds per product, so that it runs on one thread and the work arrays stay in
-    cache) the recursion leaves ``G`` time-major and contiguous (``Re G, Im G``
-    interleaved), and the other outputs of the block are its product with an 11 x 8 gain
-    matrix plus the product of the road rows ``r, r'`` with an 11 x 4 one: no transposing
-    copy and no strided arithmetic, which cost more than the products. The car's part
+    In the eigenbasis (see `simulate`) ``y = Re(kappa H) + (D - Re(kappa beta)) r + D r'``
+    with ``kappa = C V / lambda``; only ``H`` needs a recursion over the grid
+    (`_Recursion`), and D has few nonzero slope gains (the tyre dampers). Block by block
+    (at most `_GEMM_WORK` multiply-adds per product, so that it runs on one thread and
+    the work arrays stay in cache) one product of the six road rows (time-major) with a
+    6 x (2 modes + 2) matrix gives the forcing ``F`` (``Re F, Im F`` interleaved) and,
+    through an identity block (exact), the two height rows after it: the operand of the
+    output product without a transposing copy. The recursion turns ``F`` into ``H`` in
+    place, one product with an 11 x (2 modes + 2) gain matrix gives the outputs of the
+    block, and the slope terms are in-place row updates (BLAS ``daxpy``). The car's part
     of all this (modes, gains, the recursion's tables) comes from `_plan`, once per car
     and step.
     """
+    from scipy.linalg import blas
+
     plan = _plan(car, step)
     a, b = plan.model.A, plan.model.B[:, :2]
     lam, beta = plan.modes.lam, plan.beta
     initial = np.array([wheel.initial_height for wheel in roads])
     # static equilibrium of the state equation: A x + B r = 0 (q = K^-1 K_r r, q' = 0)
     state0 = -np.linalg.solve(a, b @ initial)
-    slope0 = np.array([wheel.initial_slope for wheel in roads])
-    constant = plan.modes.rows @ state0 + beta @ initial / lam + beta @ slope0 / lam**2
+    start = lam * (plan.modes.rows @ state0) + beta @ initial  # H(0)
     rows = len(OUTPUTS) - 2
-    road = store[rows:]
+    road = store[rows:]  # r front, rear, r' front, rear, jumps front, rear
     out = store[:rows]
 
-    count = jumps.shape[1]
-    shared = _shared_gain(roads, lam, beta)
-    if shared is None:
-        forcing, mix = _knot_forcing(roads, count, lam, beta), None
-    else:  # F = shared @ jumps as one real product: Re F, Im F interleaved = F time-major
-        forcing, mix = None, np.ascontiguousarray(shared.T).view(float)
+    count = store.shape[1]
+    modes = lam.size
+    mix = np.zeros((6, modes + 1), dtype=complex)  # to F per mode, then r front + i rear
+    mix[:2, modes] = [1.0, 1.0j]
+    mix[2:4, :modes] = (beta * plan.slope_gain[:, None]).T
+    shared = _jump_gain(roads, lam, beta, step)
+    if shared is None:  # the knots added one by one
+        knots = _knot_forcing(roads, count, lam, beta, step)
+    else:  # F = mix.T @ road rows as one real product: Re F, Im F interleaved, time-major
+        knots, mix[4:, :modes] = None, shared.T
+    mix = np.ascontiguousarray(mix).view(float)
     block = min(plan.block, count)
-    recursion = _Recursion(_recursion_powers(car, step, block), block, lam**2 * constant)
-    gains, road_gains = plan.modal_gains, plan.road_gains
-    partial = np.empty((rows, block))
+    recursion = _Recursion(_recursion_powers(car, step, block), block, start)
+    operand, gains = recursion.operand, plan.gains
+    # an output exactly on a knot sees the mean of both slopes, v = r' - jump / 2: for
+    # a wheel with every knot on the grid, minus half the jump row (the other such
+    # outputs: `_velocity_terms`)
+    terms = plan.slope_terms + tuple(
+        (row, column + 2, -0.5 * gain)
+        for row, column, gain in plan.slope_terms
+        if roads[column - rows - 2].on_grid
+    )
     for j0 in range(0, count, block):
         j1 = min(j0 + block, count)
-        work = recursion.work[: j1 - j0]
-        if forcing is None:
-            np.matmul(jumps[:, j0:j1].T, mix, out=work.view(float))
-        else:
-            work[...] = forcing[j0:j1]
-        recursion.advance(work)
-        np.matmul(gains, work.view(float).T, out=out[:, j0:j1])
-        road_part = np.matmul(road_gains, road[:, j0:j1], out=partial[:, : j1 - j0])
-        out[:, j0:j1] += road_part
-    _velocity_terms(store[: len(OUTPUTS)], plan.model.D[:, 2:], roads, jumps)
+        part = operand[: j1 - j0]
+        np.matmul(road[:, j0:j1].T, mix, out=part)
+        if knots is not None:
+            recursion.work[: j1 - j0, :modes] += knots[j0:j1]
+        if j0 == 0:
+            recursion.work[0, :modes] = 0.0  # H(0) is the initial state
+        recursion.advance(j1 - j0)
+        np.matmul(gains, part.T, out=out[:, j0:j1])
+        for row, column, gain in terms:  # in place, the block still in cache
+            blas.daxpy(store[column, j0:j1], out[row, j0:j1], a=gain)
+    _velocity_terms(out, plan.model.D[:rows, 2:], roads)
 
 
 @functools.lru_cache(maxsize=16)
@@ -412,6 +439,7 @@ def _recursion_powers(car: HalfCar, step: float, block: int) -> _Powers:
     lam = _plan(car, step).modes.lam
     scaled = np.abs(lam.real) * (step * block) <= _MAX_GROWTH
     rate = step * np.where(scaled, lam, 0.0)
+    rate = np.append(rate, 0.0)  # the operand's height column: p^i = 1 exactly
     powers = _Powers(
         np.exp(lam * step), np.flatnonzero(~scaled), _powers(rate, block), _powers(-rate, block)
     )
@@ -434,17 +462,23 @@ class _Recursion:
     def __init__(self, powers: _Powers, block: int, start: np.ndarray) -> None:
         self.poles, self.direct = powers.poles, powers.direct
         self.power, self.inverse = powers.power, powers.inverse
-        self.work = np.empty((block, start.size), dtype=complex)
-        self.carry = start.astype(complex)  # p G(j0 - 1); for j0 = 0 from the initial state
+        self.modes = start.size
+        # a block's operand of the output product: Re H, Im H per mode, then the road
+        # heights front, rear: as complex one more column, which the recursion keeps
+        self.operand = np.empty((block, 2 * self.modes + 2))
+        self.work = self.operand.view(complex)
+        self.carry = start.astype(complex)  # p H(j0 - 1); for j0 = 0 the initial state
 
-    def advance(self, work: np.ndarray) -> None:
-        """``G`` over the next ``len(work)`` steps, in place of the forcing ``work``
-        (steps x modes, contiguous)."""
-        width = work.shape[0]
-        direct = work[:, self.direct] if self.direct.size else None  # a copy
+    def advance(self, width: int) -> None:
+        """``H`` over the next `width` steps in place of the forcing, the first ``modes``
+        columns of `work` (steps x modes + 1)."""
+        work = self.work[:width]
+        modes = work[:, : self.modes]  # strided: only the cumulative sum runs on it
+        direct = modes[:, self.direct] if self.direct.size else None  # a copy
+        # whole rows, contiguous (the heights times 1): cheaper than strided arithmetic
         np.multiply(work, self.inverse[:width], out=work)
-        work[0] += self.carry
-        np.cumsum(work, axis=0, out=work)
+        modes[0] += self.carry
+        np.cumsum(modes, axis=0, out=modes)
         np.multiply(work, self.power[:width], out=work)
         if direct is not None:
             from scipy import signal
@@ -452,8 +486,8 @@ class _Recursion:
             for column, i in enumerate(self.direct):
                 section = np.array([[1.0, 0.0, 0.0, 1.0, -self.poles[i], 0.0]])
                 zi = [[self.carry[i], 0.0]]
-                work[:, i] = signal.sosfilt(section, direct[:, column], zi=zi)[0]
-        np.multiply(self.poles, work[width - 1], out=self.carry)
+                modes[:, i] = signal.sosfilt(section, direct[:, column], zi=zi)[0]
+        np.multiply(self.poles, modes[width - 1], out=self.carry)
 
 
 def _powers(rate: np.ndarray, count: int) -> np.ndarray:
@@ -465,34 +499,41 @@ def _powers(rate: np.ndarray, count: int) -> np.ndarray:
     return (coarse[:, None, :] * fine[None, :, :]).reshape(-1, rate.size)[:count]
 
 
-def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads, jumps: np.ndarray) -> None:
-    """Add ``D_v (v - r')``: an output exactly on a knot sees the mean of both slopes,
-    ``v = r' - jump / 2``, where the product used the slope after the knot."""
+def _velocity_terms(out: np.ndarray, gain: np.ndarray, roads) -> None:
+    """Add ``D_v (v - r')`` at the other outputs on a knot (``half_steps``; a wheel's
+    knots all on the grid are in the products): there ``v = r' - jump / 2``, the mean
+    of both slopes, where the direct term used the slope after the knot."""
     for wheel, road in enumerate(roads):
         for row in np.flatnonzero(gain[:, wheel]):
             factor = -0.5 * gain[row, wheel]
-            if road.on_grid:
-                out[row] += factor * jumps[wheel]
             if road.half_steps.size:
                 np.add.at(out[row], road.half_steps, factor * road.half_jumps)
 
 
-def _shared_gain(roads, lam: np.ndarray, beta: np.ndarray) -> np.ndarray | None:
-    """If every wheel's knots sit at one phase of the grid, the forcing is
-    ``gain @ jumps`` with ``gain = beta exp(lambda lag)`` (modes x wheels)."""
+def _jump_gain(roads, lam: np.ndarray, beta: np.ndarray, step: float) -> np.ndarray | None:
+    """If every wheel's knots sit at one phase of the grid, the forcing per m/s of slope
+    change at ``t_j - lag`` (modes x wheels, `_knot_weight`)."""
     if any(road.lag is None for road in roads):
         return None
-    return beta * np.exp(np.outer(lam, [road.lag for road in roads]))
+    return beta * _knot_weight(lam, np.array([road.lag for road in roads]), step)
 
 
-def _knot_forcing(roads, count: int, lam: np.ndarray, beta: np.ndarray) -> np.ndarray:
-    """Sum over the knots in (t_(j-1), t_j] of ``beta * jump * exp(lambda (t_j - tau))``,
-    outputs x modes, knot by knot."""
+def _knot_weight(lam: np.ndarray, lag: np.ndarray, step: float) -> np.ndarray:
+    """``-exp(lambda lag) h phi1(lambda h)``, ``h = step - lag``, modes x lags: minus the
+    integral of ``exp(lambda u)`` over ``lag < u < step``, where the slope before the
+    knot is the one after t_j less the jump."""
+    h = step - lag
+    return -np.exp(np.outer(lam, lag)) * h * _phi1(np.outer(lam, h))
+
+
+def _knot_forcing(roads, count: int, lam, beta, step: float) -> np.ndarray:
+    """Sum over the knots in (t_(j-1), t_j] of ``beta * jump * _knot_weight``, outputs x
+    modes, knot by knot."""
     forcing = np.zeros((count, lam.size), dtype=complex)
     for wheel, road in enumerate(roads):
         if road.knot_step.size == 0:
             continue
-        terms = np.exp(np.outer(road.knot_lag, lam))
+        terms = _knot_weight(lam, road.knot_lag, step).T
         terms *= road.knot_jump[:, None]
         terms *= beta[:, wheel]
         # knots are sorted by output step: sum each run of equal steps
@@ -500,3 +541,17 @@ def _knot_forcing(roads, count: int, lam: np.ndarray, beta: np.ndarray) -> np.nd
         first = np.flatnonzero(np.r_[True, steps[1:] != steps[:-1]])
         forcing[steps[first]] += np.add.reduceat(terms, first, axis=0)
     return forcing
+
+
+def _phi1(z: np.ndarray) -> np.ndarray:
+    """``(exp(z) - 1) / z``, the integral of ``exp(z s)`` over ``0 < s < 1``: by its
+    series for ``|z| < 1`` (no cancellation), else as written."""
+    z = np.asarray(z, dtype=complex)
+    small = np.abs(z) < 1.0
+    out = np.empty_like(z)
+    total = np.zeros_like(z[small])
+    for n in range(24, -1, -1):  # sum z^n / (n + 1)!: 25 terms, past double precision
+        total = total * z[small] + 1.0 / math.factorial(n + 1)
+    out[small] = total
+    out[~small] = np.expm1(z[~small]) / z[~small]
+    return out
