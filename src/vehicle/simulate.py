@@ -21,6 +21,8 @@ from vehicle.tyre import POINT, Tyre, as_tyre
 
 __all__ = ["simulate", "MAX_DT"]
 
+# the frame's columns: OUTPUTS as an Index, copied (a view) for each frame
+_COLUMNS = pd.Index(OUTPUTS)
 #: The coarsest default output step [s]: 400 Hz, for wheel hop and ISO 2631-1 weighting.
 MAX_DT = 2.5e-3
 # a knot closer than this (in samples or output steps) to a grid point is on it
@@ -148,21 +150,26 @@ def simulate(
     At ``t = 0`` the car is at rest in static equilibrium on the two local road heights
     (``K q = K_r r``, ``q' = 0``). The response is exact for the piecewise-linear road
     at any output step, up to rounding: in the eigenbasis of A each mode obeys
-    ``eta' = lambda eta + beta r(t)``, and for ``r`` linear between knots::
+    ``eta' = lambda eta + beta r(t)``, so ``H = lambda eta + beta r`` obeys ``H' =
+    lambda H + beta r'(t)`` with ``r'`` constant between knots. Over one output step,
+    with the slope ``s(j)`` just after ``t_j`` and a slope change ``jump`` at
+    ``t_j - lag``::
 
-        eta(t) = (G(t) - lambda beta r(t) - beta r'(t)) / lambda^2
-        G(t) = lambda^2 c exp(lambda t) + sum[knots tau <= t] beta jump exp(lambda (t - tau))
+        H(j) = p H(j-1) + F(j),   p = exp(lambda dt)
+        F(j) = beta (s(j) dt phi1(lambda dt) - jump exp(lambda lag) h phi1(lambda h))
 
-    (``c`` fixed by the initial state), a first-order recursion over the output grid
-    ``G(j) = p G(j-1) + F(j)``, ``p = exp(lambda dt)``, with every knot of either wheel
-    (the rear wheel's delay is generally not a whole number of steps) placed at its
-    exact time in ``F``. This is the first-order-hold matrix-exponential solution written
-    per mode, so knots need not lie on the output grid. The recursion of all modes runs
-    as one cumulative sum per block of steps, ``G(j0 + i) = p^i (p G(j0 - 1) +
-    sum[k <= i] p^-k F(j0 + k))`` with ``p^i`` evaluated as an exponential (a fast
-    overdamped mode, for which ``p^-i`` would overflow, uses `scipy.signal.sosfilt`).
-    The tyre forces contain the road velocity, which jumps at a knot: an output sample
-    exactly on a knot uses the mean of the two slopes.
+    with ``h = dt - lag`` and ``phi1(z) = (exp(z) - 1) / z`` (its series near 0), every
+    knot of either wheel (the rear wheel's delay is generally not a whole number of
+    steps) at its exact time. This is the first-order-hold matrix-exponential solution
+    written per mode, so knots need not lie on the output grid. The outputs are
+    ``y = Re(C V H / lambda) + (D - Re(C V beta / lambda)) r + D r'``: the heights enter
+    through the static gains (nonzero only for the positions, up to rounding), the
+    slopes only through D (the tyre dampers). The recursion of all modes runs as one
+    cumulative sum per block of steps, ``H(j0 + i) = p^i (p H(j0 - 1) + sum[k <= i]
+    p^-k F(j0 + k))`` with ``p^i`` evaluated as an exponential (a fast overdamped mode,
+    for which ``p^-i`` would overflow, uses `scipy.signal.sosfilt`). The tyre forces
+    contain the road velocity, which jumps at a knot: an output sample exactly on a knot
+    uses the mean of the two slopes.
 
     References
     ----------
@@ -219,7 +226,10 @@ def simulate(
     times = np.arange(count, dtype=float)  # j * step, as float: the same numbers as
     times *= step  # step * arange(count), without its slow integer-to-float product
     frame = pd.DataFrame(
-        outputs.T, index=pd.Index(times, name="time_s", copy=False), columns=list(OUTPUTS), copy=False
+        outputs.T,
+        index=pd.Index(times, name="time_s", copy=False),
+        columns=_COLUMNS.copy(),  # its own name; built once (its strings cost 0.1 ms)
+        copy=False,
     )
     frame.attrs = {"speed_kmh": float(speed_kmh), "dt_s": step, "profile": profile.name}
     if tyre.model != POINT:  # point contact keeps today's attrs
@@ -354,7 +364,7 @@ def _plan(car: HalfCar, step: float) -> _Plan:
     gains = np.hstack([modal_gains, static])
     slope_terms = tuple(
         (int(row), rows + 2 + int(column), float(model.D[row, 2 + column]))
-        for row, column in zip(*np.nonzero(model.D[:rows, 2:]))
+        for row, column in zip(*np.nonzero(model.D[:rows, 2:]), strict=True)
     )
     block = max(1, _GEMM_WORK // gains.size)
     plan = _Plan(model, modes, beta, gains, slope_terms, step * _phi1(lam * step), block)
@@ -449,9 +459,9 @@ def _recursion_powers(car: HalfCar, step: float, block: int) -> _Powers:
 
 
 class _Recursion:
-    """``G(j) = p G(j-1) + F(j)`` for every mode (``p = exp(lambda step)``), block by block.
+    """``H(j) = p H(j-1) + F(j)`` for every mode (``p = exp(lambda step)``), block by block.
 
-    Within a block of L steps from ``j0``, ``G(j0 + i) = p^i (p G(j0 - 1) + sum[k <= i]
+    Within a block of L steps from ``j0``, ``H(j0 + i) = p^i (p H(j0 - 1) + sum[k <= i]
     p^-k F(j0 + k))``: one `numpy.cumsum` over the rescaled forcing of all modes at once
     (time-major, steps x modes), with ``p^i = exp(lambda step i)`` evaluated, not
     accumulated. The rescaling spans a factor ``exp(|Re lambda| step L)``; a mode for
