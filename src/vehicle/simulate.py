@@ -29,9 +29,11 @@ MAX_DT = 2.5e-3
 _TOL = 1e-9
 # above this condition number of the eigenvector matrix the modal form is not trusted
 _MAX_CONDITION = 1e10
-# multiply-adds per matrix product call: OpenBLAS runs a product on one thread up to
-# M N K = 65536 * 4, and these small memory-bound products only slow down on two threads
-_GEMM_WORK = 262144
+# multiply-adds per matrix product call, at most: OpenBLAS gives a product
+# M N K / (65536 * 4) threads (rounded down), so one thread below twice that, and these
+# small memory-bound products only slow down on two (measured: from 524 288 on); the
+# larger the blocks, the fewer calls (their overhead is a tenth of the time at 2 400)
+_GEMM_WORK = 2 * 65536 * 4 - 1
 # the largest log-rescaling |Re lambda| * step * block of a mode in the cumulative sum
 _MAX_GROWTH = 300.0
 
