@@ -247,9 +247,21 @@ class _Grid:
         self.rise = np.empty(z.size)  # z[i+1] - z[i], 0 after the last sample
         np.subtract(z[1:], z[:-1], out=self.rise[:-1])
         self.rise[-1] = 0.0
-        self.slopes = self.rise[:-1] * rate  # dr/dt on each segment [m/s]
-        self.kinks = np.diff(self.slopes)  # slope change at each interior sample [m/s]
         self.substeps = _substeps(rate * step)
+
+    @functools.cached_property
+    def slopes(self) -> np.ndarray:
+        """dr/dt on each segment [m/s] (`rise` times the rate)."""
+        return self.rise[:-1] * self.rate
+
+    @functools.cached_property
+    def kinks(self) -> np.ndarray:
+        """The slope change at each interior sample [m/s]."""
+        return np.diff(self.slopes)
+
+    def _slope(self, i: int) -> float:
+        """``slopes[i]``, without the whole array."""
+        return self.rise[i] * self.rate
 
     def road(self, first: float, height, slope, jumps: np.ndarray) -> _Road:
         """Fill the rows `height`, `slope` (after each output) and ``jumps`` (slope
@@ -268,10 +280,11 @@ class _Grid:
             on_knot = road.knot_lag <= _TOL * self.step
             steps, changes = road.knot_step[on_knot], road.knot_jump[on_knot]
         if abs(first - round(first)) < _TOL and 1 <= round(first) <= n - 2:
-            steps, changes = np.append(steps, 0), np.append(changes, self.kinks[start - 1])
+            kink = self._slope(start) - self._slope(start - 1)
+            steps, changes = np.append(steps, 0), np.append(changes, kink)
         return road._replace(
             initial_height=float(height[0]),
-            initial_slope=self.slopes[start],
+            initial_slope=self._slope(start),
             on_grid=on_grid,
             half_steps=steps,
             half_jumps=changes,
@@ -291,15 +304,19 @@ class _Grid:
         offset = (start + 1 - first) * m
         j0 = min(math.ceil(offset - _TOL), count)
         number = max(0, min(z.size - 2 - start, -(-(count - j0) // m)))
-        if m > 1:
-            jumps[:] = 0.0
-        jumps[j0 : j0 + number * m : m] = self.kinks[start : start + number]
-        jumps[:j0] = jumps[j0 + (number - 1) * m + 1 :] = 0.0
-        slope[:j0] = self.slopes[start]
         end = min(j0 + number * m, count)
-        following = self.slopes[start + 1 : start + 1 + number]
-        slope[j0:end] = following if m == 1 else np.repeat(following, m)[: end - j0]
-        slope[end:] = self.slopes[start + number]
+        slope[:j0] = self._slope(start)
+        if m == 1 and j0 >= 1:  # straight into the rows: the same numbers, fewer passes
+            np.multiply(self.rise[start + 1 : start + 1 + number], self.rate, out=slope[j0:end])
+            np.subtract(slope[j0:end], slope[j0 - 1 : end - 1], out=jumps[j0:end])
+        else:
+            if m > 1:
+                jumps[:] = 0.0
+            jumps[j0 : j0 + number * m : m] = self.kinks[start : start + number]
+            following = self.slopes[start + 1 : start + 1 + number]
+            slope[j0:end] = following if m == 1 else np.repeat(following, m)[: end - j0]
+        jumps[:j0] = jumps[j0 + (number - 1) * m + 1 :] = 0.0
+        slope[end:] = self._slope(start + number)
         return _Road(0.0, 0.0, (j0 - offset) * self.step, None, None, None)
 
     def _knots_anywhere(self, first, start, height, slope, jumps) -> _Road:
@@ -316,7 +333,7 @@ class _Grid:
         jumps[:] = np.bincount(index, jump, minlength=count)
         # the slope just after t_j: the initial one plus every change assigned so far
         np.cumsum(jumps, out=slope)
-        slope += self.slopes[start]
+        slope += self._slope(start)
         shared = lag.size == 0 or np.ptp(lag) <= _TOL * step
         common = (float(lag.mean()) if lag.size else 0.0) if shared else None
         return _Road(0.0, 0.0, common, index, lag, jump)
