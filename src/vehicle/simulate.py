@@ -36,6 +36,8 @@ _MAX_CONDITION = 1e10
 _GEMM_WORK = 2 * 65536 * 4 - 1
 # the largest log-rescaling |Re lambda| * step * block of a mode in the cumulative sum
 _MAX_GROWTH = 300.0
+# the shortest block that `_plan` takes to keep a mode under _MAX_GROWTH
+_MIN_BLOCK = 1024
 
 
 class _Modes(NamedTuple):
@@ -386,6 +388,12 @@ def _plan(car: HalfCar, step: float) -> _Plan:
         for row, column in zip(*np.nonzero(model.D[:rows, 2:]), strict=True)
     )
     block = max(1, _GEMM_WORK // gains.size)
+    # shorter blocks where that keeps a mode in the cumulative sum (`_MAX_GROWTH`), not
+    # on the slower sosfilt, down to _MIN_BLOCK (below, the fast modes go to sosfilt)
+    rates = np.abs(lam.real) * step
+    slow = rates[rates * _MIN_BLOCK <= _MAX_GROWTH]
+    if slow.size and slow.max() * block > _MAX_GROWTH:
+        block = max(_MIN_BLOCK, int(_MAX_GROWTH / slow.max()))
     plan = _Plan(model, modes, beta, gains, slope_terms, step * _phi1(lam * step), block)
     for table in (*plan.model, *plan.modes, plan.gains, plan.slope_gain):
         table.flags.writeable = False  # shared by every later call
