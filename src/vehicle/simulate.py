@@ -491,9 +491,10 @@ class _Recursion:
     Within a block of L steps from ``j0``, ``H(j0 + i) = p^i (p H(j0 - 1) + sum[k <= i]
     p^-k F(j0 + k))``: one `numpy.cumsum` over the rescaled forcing of all modes at once
     (time-major, steps x modes; the operand's height column next to them is multiplied
-    by 1), with ``p^i = exp(lambda step i)`` evaluated, not accumulated. The rescaling spans a factor ``exp(|Re lambda| step L)``; a mode for
-    which that exceeds ``exp(_MAX_GROWTH)`` (a fast, overdamped one) runs through
-    `scipy.signal.sosfilt` instead.
+    by 1), with ``p^i = exp(lambda step i)`` evaluated, not accumulated. The rescaling
+    spans a factor ``exp(|Re lambda| step L)``; a mode for which that exceeds
+    ``exp(_MAX_GROWTH)`` (a fast, overdamped one) runs through `scipy.signal.sosfilt`
+    instead.
     """
 
     def __init__(self, powers: _Powers, block: int, start: np.ndarray) -> None:
