@@ -66,6 +66,7 @@ FIGURE_MODULES = (
     "vehicle.sweep",
     "roadprofile.app.analysis",
     "roadprofile.app.report.figures",
+    "roadprofile.app.report.minor_ticks",
     "roadprofile.app.report.warmup",  # last: one figure drawn, its caches kept for all
 )
 

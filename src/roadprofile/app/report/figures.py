@@ -65,7 +65,6 @@ def _figure(
     labels (`_fit_tick_labels`) and to legends beside the axes (`_legend_room`), and the
     figure is drawn once.
     """
-    from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     width, height = size
@@ -80,7 +79,7 @@ def _figure(
         if margins.rows > 1:  # hspace: the gap as a fraction of a panel's height
             panels = height - margins.bottom - margins.top - (margins.rows - 1) * margins.gap
             fig.subplots_adjust(hspace=margins.gap / (panels / margins.rows))
-        canvas = FigureCanvasAgg(fig)
+        canvas = agg_canvas(fig)
         draw(fig)
         _fit_tick_labels(fig)
         if margins.legends_beside:
@@ -96,6 +95,27 @@ def figure(
     """A figure of another report (the certification's), drawn as this report's are: the
     PNG data URI, alt text and width [px] of ``draw(fig)`` on a figure of `size` [in]."""
     return _figure(draw, size, alt, margins)
+
+
+# the one mathtext parser of every figure drawn by this process (`agg_canvas`)
+_MATHTEXT: list = []
+
+
+def agg_canvas(fig):
+    """The Agg canvas of `fig`, whose renderer parses mathtext (the log axes' tick labels,
+    10^k) with the parser of every figure this process drew before: matplotlib caches a
+    parse per parser, and gives each renderer a parser of its own, so that each figure
+    parses its labels again (7 ms each). A parse is kept for its text, dpi and font: the
+    pixels are the same."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+
+    canvas = FigureCanvasAgg(fig)
+    renderer = canvas.get_renderer()  # kept by the canvas while the figure's size is
+    if _MATHTEXT:
+        renderer.mathtext_parser = _MATHTEXT[0]
+    else:
+        _MATHTEXT.append(renderer.mathtext_parser)
+    return canvas
 
 
 def _png(canvas) -> bytes:
@@ -216,10 +236,14 @@ def histogram_figure(analysis, label: str) -> dict:
 @deferred
 def psd_figure(analysis) -> dict:
     import roadprofile as rp
+    from roadprofile.app.report import minor_ticks
 
     def draw(fig):
         ax = fig.subplots()
         rp.plot.psd(analysis.spectrum, ax, fit=analysis.fit, octave=3)
+        # the log axes' unlabelled minor ticks (with the wavelength's on top), at once
+        for axis in (ax.xaxis, ax.yaxis, *(child.xaxis for child in ax.child_axes)):
+            minor_ticks.draw_at_once(axis)
 
     return _figure(
         draw, (7.6, 5.8), "displacement PSD on log-log axes with the ISO 8608 classes", _PSD

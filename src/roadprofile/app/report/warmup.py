@@ -3,7 +3,12 @@ draws one small figure of each kind the report has, so that what matplotlib buil
 first use (the fonts, their glyph caches, the mathtext parser of log axes' labels, the tick
 machinery) is built once, in the fork server, and every worker starts with it.
 
-Importing it draws on an Agg canvas and keeps nothing; it has nothing to offer a caller.
+It parses too the tick labels of every decade a PSD's axes may show (10^-15 to 10^5), with
+the parser every figure of the process shares (`roadprofile.app.report.figures.agg_canvas`):
+a worker's PSD finds them parsed.
+
+Importing it draws on an Agg canvas and keeps nothing but those caches; it has nothing to
+offer a caller.
 """
 
 from __future__ import annotations
@@ -11,18 +16,20 @@ from __future__ import annotations
 import io
 
 import numpy as np
-from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from roadprofile.app.report.figures import DPI, report_style
+from roadprofile.app.report.figures import DPI, agg_canvas, report_style
 
 __all__: list[str] = []
+
+# the decades whose tick labels are parsed here
+_DECADES = range(-15, 6)
 
 
 def _warm() -> None:
     with report_style(), np.errstate(divide="ignore"):
         fig = Figure(figsize=(3.0, 2.0), dpi=DPI)
-        canvas = FigureCanvasAgg(fig)
+        canvas = agg_canvas(fig)
         plain, log = fig.subplots(1, 2)
         x = np.linspace(1.0, 100.0, 50)
         plain.plot(x, np.sin(x), label="line")
@@ -37,6 +44,12 @@ def _warm() -> None:
         log.legend()
         canvas.draw()
         canvas.print_png(io.BytesIO())
+        renderer = canvas.get_renderer()
+        font = log.yaxis.get_major_ticks()[0].label1.get_fontproperties()
+        formatter = log.yaxis.get_major_formatter()
+        for text in (formatter(10.0**exponent) for exponent in _DECADES):
+            if text.startswith("$") and text.endswith("$"):  # mathtext, as drawn
+                renderer.get_text_width_height_descent(text, font, ismath=True)
 
 
 _warm()
