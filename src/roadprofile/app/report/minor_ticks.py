@@ -30,7 +30,8 @@ class MinorTicks(Artist):
         self._axis = axis
         figure = axis.get_figure(root=False)
         self._parts = []  # (line, grid?) styled as the tick's
-        for line, grid in ((tick.tick1line, False), (tick.tick2line, False), (tick.gridline, True)):
+        lines = ((tick.tick1line, False), (tick.tick2line, False), (tick.gridline, True))
+        for line, grid in lines:
             if line.get_visible():
                 part = Line2D([], [])
                 part.update_from(line)  # its style, transform and clipping
