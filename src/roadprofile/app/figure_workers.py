@@ -28,6 +28,7 @@ import contextvars
 import functools
 import importlib
 import os
+import pickle
 import threading
 import types
 from collections.abc import Callable, Iterator, Sequence
@@ -70,8 +71,11 @@ FIGURE_MODULES = (
     "roadprofile.app.report.warmup",  # last: one figure drawn, its caches kept for all
 )
 
-# the figures asked for inside `drawing()`: (dict to fill, future or None, job)
-_JOBS: contextvars.ContextVar[list | None] = contextvars.ContextVar("figure_jobs", default=None)
+# the figures asked for inside `drawing()`: (dict to fill, future or None, job), and their
+# arguments pickled (`_Pickled`) by id
+_JOBS: contextvars.ContextVar[tuple[list, dict] | None] = contextvars.ContextVar(
+    "figure_jobs", default=None
+)
 _POOL: dict = {}  # "pool": the workers' executor, "ready": set once it is (or failed)
 
 
@@ -176,26 +180,57 @@ def deferred(function: Callable[..., dict]) -> Callable[..., dict]:
 
     @functools.wraps(function)
     def figure(*args: Any, **kwargs: Any) -> dict:
-        jobs = _JOBS.get()
-        if jobs is None:
+        block = _JOBS.get()
+        if block is None:
             return function(*args, **kwargs)
+        jobs, pickled = block
         job = (function.__module__, function.__name__, args, kwargs)
         drawn: dict = {}
-        jobs.append((drawn, _submitted(job), job))
+        jobs.append((drawn, _submitted(job, pickled), job))
         return drawn
 
     return figure
 
 
-def _submitted(job: tuple):
-    """The future of `job` drawn by a worker; None if it cannot be handed to one."""
+def _submitted(job: tuple, pickled: dict):
+    """The future of `job` drawn by a worker; None if it cannot be handed to one. Its
+    arguments are sent pickled, each once for all the jobs of `pickled` that take it."""
     pool = _pool()
     if pool is None:
         return None
+    module, name, args, kwargs = job
     try:
-        return pool.submit(_draw, *job)
-    except Exception:  # noqa: BLE001 - a broken pool: drawn in this process
+        sent = tuple(_pickled_once(value, pickled) for value in args)
+        return pool.submit(_draw_pickled, module, name, sent, kwargs)
+    except Exception:  # noqa: BLE001 - a broken pool, an argument not pickled: drawn here
         return None
+
+
+class _Pickled:
+    """An argument of the figures, pickled once for every figure that takes it (the
+    analysis, 0.1 MB: 6 ms a time in this process), unpickled by each worker that draws one.
+    """
+
+    __slots__ = ("data",)
+
+    def __init__(self, data: bytes) -> None:
+        self.data = data
+
+    def __reduce__(self):
+        return _Pickled, (self.data,)
+
+    def value(self) -> Any:
+        return pickle.loads(self.data)
+
+
+def _pickled_once(value: Any, pickled: dict) -> _Pickled:
+    """`value` pickled, or as pickled before (`pickled`: id -> (value, its `_Pickled`))."""
+    from multiprocessing.reduction import ForkingPickler
+
+    found = pickled.get(id(value))
+    if found is None:  # the value kept with it: its id is not another's while the block is
+        found = pickled[id(value)] = (value, _Pickled(bytes(ForkingPickler.dumps(value))))
+    return found[1]
 
 
 @contextlib.contextmanager
@@ -207,7 +242,7 @@ def drawing() -> Iterator[None]:
         yield
         return
     jobs: list = []
-    token = _JOBS.set(jobs)
+    token = _JOBS.set((jobs, {}))
     try:
         yield
         for drawn, future, job in jobs:
@@ -226,6 +261,11 @@ def _result(future, job: tuple) -> dict:
         except Exception:  # noqa: BLE001 - e.g. a worker killed: drawn below
             pass
     return _draw(*job)
+
+
+def _draw_pickled(module: str, name: str, args: tuple[_Pickled, ...], kwargs: dict) -> dict:
+    """`_draw`, in a worker, of arguments pickled (`_Pickled`)."""
+    return _draw(module, name, tuple(value.value() for value in args), kwargs)
 
 
 def _draw(module: str, name: str, args: tuple, kwargs: dict) -> dict:

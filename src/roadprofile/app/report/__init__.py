@@ -139,7 +139,10 @@ def context(analysis, *, view: str | None = None) -> dict[str, Any]:
     import roadprofile
 
     with figure_workers.drawing():  # the figures: drawn in parallel where workers are
-        return _context(analysis, roadprofile.__version__, view)
+        values = _context(analysis, roadprofile.__version__, view)
+        # the page's templates: loaded while the workers draw (Jinja2 keeps them)
+        environment().get_template(TEMPLATE)
+    return values
 
 
 def _context(analysis, version: str, view: str | None) -> dict[str, Any]:
@@ -169,7 +172,8 @@ def _context(analysis, version: str, view: str | None) -> dict[str, Any]:
 
 
 def _chunks(analysis, view: str | None = None) -> Iterator[str]:
-    return environment().get_template(TEMPLATE).generate(context(analysis, view=view))
+    values = context(analysis, view=view)
+    return environment().get_template(TEMPLATE).generate(values)
 
 
 # -- the page ------------------------------------------------------------------------------
