@@ -46,6 +46,21 @@ _PSD = _PLAIN._replace(bottom=0.49, top=0.46)
 # ride panels: legends beside the axes
 _RIDE = _PLAIN._replace(left=0.56, gap=0.51, legends_beside=True)
 
+# each figure's size [in] and margins (the ride's: `_ride_layout`)
+_LAYOUTS = {
+    "passes": ((9.0, 3.6), _LEGEND_ABOVE),
+    "pass": ((9.0, 3.6), _PLAIN._replace(left=0.77, top=0.042)),
+    "road": ((9.0, 3.2), _PLAIN._replace(left=0.77)),
+    "histogram": ((6.6, 4.4), _PLAIN),
+    "psd": ((7.6, 5.8), _PSD),
+    "iri": ((9.0, 3.4), _PLAIN),
+    "continuous": ((9.0, 3.4), _PLAIN._replace(left=0.56)),
+}
+
+
+def _ride_layout(panels: int) -> tuple[tuple[float, float], Margins]:
+    return (9.0, 2.7 * panels + 0.3), _RIDE._replace(rows=panels)
+
 
 def report_style():
     """The matplotlib style of every figure of the reports (a ``rc_context``)."""
@@ -56,37 +71,73 @@ def report_style():
 
 # -- figures -------------------------------------------------------------------------------
 def _figure(
-    draw: Callable[[Any], None], size: tuple[float, float], alt: str, margins: Margins = _PLAIN
+    draw: Callable[[Any], None],
+    size: tuple[float, float],
+    alt: str,
+    margins: Margins = _PLAIN,
+    *,
+    ahead: bool = True,
 ) -> dict:
     """A figure drawn by ``draw(fig)`` on the Agg canvas: its PNG data URI, alt text, width.
 
     The axes are laid out by `margins` before ``draw`` (`roadprofile.decimation` reads
     their width in pixels); after it, the left and right margins are fitted to the tick
     labels (`_fit_tick_labels`) and to legends beside the axes (`_legend_room`), and the
-    figure is drawn once.
+    figure is drawn once. `ahead`: the figure may be one made ahead with its axes
+    (`make_ahead`; ``draw`` takes them by `_panels`); else a blank one, without axes.
     """
-    from matplotlib.figure import Figure
-
-    width, height = size
     with report_style():
-        fig = Figure(figsize=size, dpi=DPI)
-        fig.subplots_adjust(
-            left=margins.left / width,
-            bottom=margins.bottom / height,
-            right=1.0 - margins.right / width,
-            top=1.0 - margins.top / height,
-        )
-        if margins.rows > 1:  # hspace: the gap as a fraction of a panel's height
-            panels = height - margins.bottom - margins.top - (margins.rows - 1) * margins.gap
-            fig.subplots_adjust(hspace=margins.gap / (panels / margins.rows))
-        canvas = agg_canvas(fig)
+        made = _AHEAD.get((size, margins)) if ahead else None
+        fig = made.pop() if made else _blank(size, margins)
         draw(fig)
         _fit_tick_labels(fig)
         if margins.legends_beside:
             _legend_room(fig)
-        canvas.draw()
-    data = base64.b64encode(_png(canvas)).decode("ascii")
+        fig.canvas.draw()
+    data = base64.b64encode(_png(fig.canvas)).decode("ascii")
     return {"uri": f"data:image/png;base64,{data}", "alt": alt, "width": round(size[0] * DPI)}
+
+
+def _blank(size: tuple[float, float], margins: Margins):
+    """A figure of `size` [in] on its Agg canvas (`agg_canvas`), laid out by `margins`."""
+    from matplotlib.figure import Figure
+
+    width, height = size
+    fig = Figure(figsize=size, dpi=DPI)
+    fig.subplots_adjust(
+        left=margins.left / width,
+        bottom=margins.bottom / height,
+        right=1.0 - margins.right / width,
+        top=1.0 - margins.top / height,
+    )
+    if margins.rows > 1:  # hspace: the gap as a fraction of a panel's height
+        panels = height - margins.bottom - margins.top - (margins.rows - 1) * margins.gap
+        fig.subplots_adjust(hspace=margins.gap / (panels / margins.rows))
+    agg_canvas(fig)
+    return fig
+
+
+def _panels(fig, rows: int = 1) -> list:
+    """The `rows` stacked axes of a report's figure: made with it ahead (`make_ahead`), or
+    now."""
+    return list(fig.axes) if fig.axes else list(fig.subplots(rows, 1, squeeze=False)[:, 0])
+
+
+# figures made ahead with their axes (`make_ahead`), by (size, margins)
+_AHEAD: dict[tuple, list] = {}
+
+
+def make_ahead() -> None:
+    """Make one blank figure of each layout of the report, with its axes, for `_figure` to
+    take: 0.1 s of the seven figures' 1 s (matplotlib's axes, spines, axis and text
+    objects). The figure workers' fork server calls it while the command analyses
+    (`roadprofile.app.report.warmup`): each worker starts with them."""
+    layouts = [*_LAYOUTS.values(), _ride_layout(len(_RIDE_PANELS))]
+    with report_style():
+        for size, margins in layouts:
+            fig = _blank(size, margins)
+            _panels(fig, margins.rows)
+            _AHEAD.setdefault((size, margins), []).append(fig)
 
 
 def figure(
@@ -94,7 +145,7 @@ def figure(
 ) -> dict:
     """A figure of another report (the certification's), drawn as this report's are: the
     PNG data URI, alt text and width [px] of ``draw(fig)`` on a figure of `size` [in]."""
-    return _figure(draw, size, alt, margins)
+    return _figure(draw, size, alt, margins, ahead=False)
 
 
 # the one mathtext parser of every figure drawn by this process (`agg_canvas`)
@@ -195,7 +246,7 @@ def passes_figure(analysis) -> dict:
     import roadprofile as rp
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         if analysis.aligned:
             # no title: the legend sits above the axes (the caption says what is drawn)
             rp.plot.passes(analysis.aligned, ax, average=analysis.average)
@@ -203,8 +254,8 @@ def passes_figure(analysis) -> dict:
             rp.plot.profile(analysis.passes[0], ax)
         _excluded_spans(ax, analysis.road)
 
-    margins = _LEGEND_ABOVE if analysis.aligned else _PLAIN._replace(left=0.77, top=0.042)
-    return _figure(draw, (9.0, 3.6), "the passes overlaid", margins)
+    size, margins = _LAYOUTS["passes" if analysis.aligned else "pass"]
+    return _figure(draw, size, "the passes overlaid", margins)
 
 
 @deferred
@@ -212,13 +263,14 @@ def road_figure(analysis) -> dict:
     import roadprofile as rp
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         rp.plot.profile(analysis.road, ax, color="#08519c")
         ax.axhline(0.0, color="0.4", linewidth=0.6)
         _excluded_spans(ax, analysis.road)
         _title(ax, f"{analysis.road.name or 'profile'}, {detrend_text(analysis)}")
 
-    return _figure(draw, (9.0, 3.2), "the detrended average profile", _PLAIN._replace(left=0.77))
+    size, margins = _LAYOUTS["road"]
+    return _figure(draw, size, "the detrended average profile", margins)
 
 
 @deferred
@@ -226,11 +278,12 @@ def histogram_figure(analysis, label: str) -> dict:
     import roadprofile as rp
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         rp.plot.histogram(analysis.road, ax, stats=analysis.stats[label])
         _title(ax, f"Histogram of the elevations of the {label} (Sturges' groups)")
 
-    return _figure(draw, (6.6, 4.4), "histogram of the elevations with a normal curve")
+    size, margins = _LAYOUTS["histogram"]
+    return _figure(draw, size, "histogram of the elevations with a normal curve", margins)
 
 
 @deferred
@@ -239,14 +292,15 @@ def psd_figure(analysis) -> dict:
     from roadprofile.app.report import minor_ticks
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         rp.plot.psd(analysis.spectrum, ax, fit=analysis.fit, octave=3)
         # the log axes' unlabelled minor ticks (with the wavelength's on top), at once
         for axis in (ax.xaxis, ax.yaxis, *(child.xaxis for child in ax.child_axes)):
             minor_ticks.draw_at_once(axis)
 
+    size, margins = _LAYOUTS["psd"]
     return _figure(
-        draw, (7.6, 5.8), "displacement PSD on log-log axes with the ISO 8608 classes", _PSD
+        draw, size, "displacement PSD on log-log axes with the ISO 8608 classes", margins
     )
 
 
@@ -255,12 +309,13 @@ def iri_figure(analysis) -> dict:
     import roadprofile as rp
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         rp.plot.iri(analysis.iri_segments, ax, overall=analysis.iri)
         _excluded_spans(ax, analysis.road)
         _title(ax, f"IRI per {analysis.iri_segment_length:g} m interval")
 
-    return _figure(draw, (9.0, 3.4), "IRI per interval, bar chart")
+    size, margins = _LAYOUTS["iri"]
+    return _figure(draw, size, "IRI per interval, bar chart", margins)
 
 
 # ride panels: vehicle.plot.sweep quantity -> title (the paper's figure of it)
@@ -290,7 +345,7 @@ def ride_figure(analysis) -> dict:
     table = ride_table(analysis)
 
     def draw(fig):
-        axes = fig.subplots(len(panels), 1, squeeze=False)[:, 0]
+        axes = _panels(fig, len(panels))
         for ax, (quantity, title) in zip(axes, panels.items(), strict=True):
             plot.sweep(table, quantity, ax)
             _title(ax, title, loc="left")
@@ -298,11 +353,9 @@ def ride_figure(analysis) -> dict:
             ax.set_xlabel("")
         fig.align_ylabels(axes)
 
+    size, margins = _ride_layout(len(panels))
     return _figure(
-        draw,
-        (9.0, 2.7 * len(panels) + 0.3),
-        "body displacement, velocity and acceleration against speed",
-        _RIDE._replace(rows=len(panels)),
+        draw, size, "body displacement, velocity and acceleration against speed", margins
     )
 
 
@@ -311,7 +364,7 @@ def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
     base = analysis.smoothness.settings["base_length_m"]
 
     def draw(fig):
-        ax = fig.subplots()
+        (ax,) = _panels(fig)
         spans = zip(stretches["start_m"], stretches["end_m"], strict=True)
         for i, (start, end) in enumerate(spans):
             label = "localized roughness" if i == 0 else None
@@ -339,9 +392,5 @@ def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
         ax.legend(loc="upper right", fontsize=8, framealpha=0.9)
         _title(ax, f"Continuous IRI over a {base:g} m ({feet(base):.0f} ft) base length")
 
-    return _figure(
-        draw,
-        (9.0, 3.4),
-        "continuous IRI along the road with the threshold line",
-        _PLAIN._replace(left=0.56),
-    )
+    size, margins = _LAYOUTS["continuous"]
+    return _figure(draw, size, "continuous IRI along the road with the threshold line", margins)

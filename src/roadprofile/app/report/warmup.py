@@ -5,10 +5,11 @@ machinery) is built once, in the fork server, and every worker starts with it.
 
 It parses too the tick labels of every decade a PSD's axes may show (10^-15 to 10^5), with
 the parser every figure of the process shares (`roadprofile.app.report.figures.agg_canvas`):
-a worker's PSD finds them parsed.
+a worker's PSD finds them parsed. And it makes one blank figure of each of the report's
+layouts, with its axes (`roadprofile.app.report.figures.make_ahead`), for a worker to take.
 
-Importing it draws on an Agg canvas and keeps nothing but those caches; it has nothing to
-offer a caller.
+Importing it draws on an Agg canvas and keeps nothing but those caches and figures; it has
+nothing to offer a caller.
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import io
 import numpy as np
 from matplotlib.figure import Figure
 
-from roadprofile.app.report.figures import DPI, agg_canvas, report_style
+from roadprofile.app.report.figures import DPI, agg_canvas, make_ahead, report_style
 
 __all__: list[str] = []
 
@@ -53,3 +54,4 @@ def _warm() -> None:
 
 
 _warm()
+make_ahead()
