@@ -164,12 +164,13 @@ def _pool():
 
 def _stop() -> None:
     """Let the workers go (they exit), once the report has its figures: a next report of
-    this process starts its own (`start`)."""
+    this process starts its own (`start`). Not waited for: they exit while the page is
+    written (the interpreter's exit waits for the pool's thread, as ever)."""
     pool = _pool()
     _POOL.clear()
     atexit.unregister(_stop)
     if pool is not None:
-        pool.shutdown(wait=True, cancel_futures=True)
+        pool.shutdown(wait=False, cancel_futures=True)
 
 
 def deferred(function: Callable[..., dict]) -> Callable[..., dict]:
