@@ -20,6 +20,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from roadprofile.app.report.figures import DPI, agg_canvas, make_ahead, report_style
+from roadprofile.app.report.minor_ticks import draw_at_once
 
 __all__: list[str] = []
 
@@ -41,8 +42,10 @@ def _warm() -> None:
         plain.legend(loc="upper right")
         log.loglog(x, x**-2.0, label="PSD")
         log.grid(True, which="both")
-        log.secondary_xaxis("top", functions=(np.reciprocal, np.reciprocal))
+        top = log.secondary_xaxis("top", functions=(np.reciprocal, np.reciprocal))
         log.legend()
+        for axis in (log.xaxis, log.yaxis, top.xaxis):  # as the PSD's (and at less cost)
+            draw_at_once(axis)
         canvas.draw()
         canvas.print_png(io.BytesIO())
         renderer = canvas.get_renderer()
