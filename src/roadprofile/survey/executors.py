@@ -96,7 +96,6 @@ class Completed:
                     broken.extend(i for rest in batches[k:] for i in rest)
                     break
                 futures[future] = batch
-            _prepare_table()  # while the workers work: the table's module, not after the last file
             for future in as_completed(futures):
                 try:
                     packed = future.result()
@@ -121,13 +120,6 @@ class Completed:
                 future.cancel()
             if owned is not None:
                 owned.shutdown(wait=done, cancel_futures=True)
-
-
-def _prepare_table() -> None:
-    """Import what the table of the results needs (pandas: half a second), once every task
-    is handed out, so that it is imported while the workers work rather than before the
-    first task (which would wait for it) or after the last result."""
-    import pandas  # noqa: F401
 
 
 def check_workers(workers) -> int | None:

@@ -70,6 +70,7 @@ def run(args: argparse.Namespace) -> ExitStatus:
         from roadprofile.survey.startup import start_workers_early
 
         start_workers_early()  # the workers' imports beside this process's
+        import pandas  # noqa: F401  the table's, now beside them rather than after the last file
     import shutil
 
     import roadprofile as rp
