@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -148,6 +149,28 @@ def floor(script: Path, paths: list[Path]) -> Run:
     return Run([sys.executable, str(script), *map(str, paths)])
 
 
+def largest_difference(first, second) -> float:
+    """The largest relative difference of the float columns of two tables of the same rows
+    (NaN where both are NaN counts as equal); inf if their shapes or text columns differ."""
+    import numpy as np
+
+    if first.shape != second.shape or list(first.columns) != list(second.columns):
+        return float("inf")
+    worst = 0.0
+    for column in first.columns:
+        a, b = first[column].to_numpy(), second[column].to_numpy()
+        if first[column].dtype.kind != "f":
+            if not first[column].equals(second[column]):
+                return float("inf")
+            continue
+        both = np.isnan(a) & np.isnan(b)
+        scale = np.maximum(np.abs(a), np.abs(b))
+        with np.errstate(divide="ignore", invalid="ignore"):
+            relative = np.where(both | (scale == 0), 0.0, np.abs(a - b) / scale)
+        worst = max(worst, float(np.max(relative, initial=0.0)))
+    return worst
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeats", type=int, default=3, help="rounds of the cases")
@@ -230,10 +253,12 @@ def main(argv: list[str] | None = None) -> int:
     for k in range(len(args.src)):
         two_k, one_k = best(f"--src {k}: CLI, 2 workers"), best(f"--src {k}: CLI, 1 worker")
         theirs = pd.read_parquet(work / f"two-{k}.parquet")
-        print(f"--src {k}: its table identical to this checkout's: {theirs.equals(table2)}")
+        print(f"--src {k}: its table identical to this checkout's: {theirs.equals(table2)}; "
+              f"its floats within {largest_difference(theirs, table2):.1e} relative")
         print(f"--src {k}: CLI 2 workers {two_k:.2f} s, / floor {two_k / base:.2f}x, 1 -> 2 "
               f"workers {one_k / two_k:.2f}x; this checkout's 2 workers {two_k / two:.2f}x "
               "faster")
+    shutil.rmtree(work, ignore_errors=True)  # the tables and scripts of this run
     return exit_status(ok and same and iri_same, args.quick)
 
 
