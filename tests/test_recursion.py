@@ -113,3 +113,27 @@ def test_the_powers_of_a_pole_are_exact_to_a_few_ulp():
     expected = np.exp(i.astype(np.longdouble) * rate)
     assert np.abs(power / expected.astype(complex) - 1).max() < 8e-16
     assert np.abs(power * inverse - 1).max() < 8e-16
+
+
+def test_an_unstable_pole_is_refused():
+    with pytest.raises(ValueError, match="poles"):
+        first_order(np.array([1.01]), np.ones(10))
+
+
+def test_a_long_signal_of_a_slow_mode_runs_in_blocks_of_at_most_max_block(monkeypatch):
+    # the tables cached per pole stay MAX_BLOCK long whatever the signal's length
+    lengths = []
+    original = recursion._powers
+
+    def spy(pole, length):
+        lengths.append(length)
+        return original(pole, length)
+
+    monkeypatch.setattr(recursion, "_powers", spy)
+    pole = 0.99995 * np.exp(0.001j)  # |p|^-L stays small: only MAX_BLOCK cuts the blocks
+    n = 3 * recursion.MAX_BLOCK + 17
+    forcing = np.random.default_rng(5).standard_normal(n)
+    found = first_order(np.array([pole]), forcing)
+    assert lengths == [recursion.MAX_BLOCK]
+    expected = plain([pole], forcing)
+    assert np.abs(found - expected).max() / np.abs(expected).max() < 1e-13

@@ -2,10 +2,10 @@
 
 The exact discretisation of a linear time-invariant system (a quarter car, a half-car)
 splits, in the eigenbasis of its state matrix, into such recursions, one per mode, with
-``p = exp(lambda dt)``. A loop over samples in Python costs a microsecond a sample;
-`scipy.signal.lfilter` runs it in C, but importing `scipy.signal` costs the survey's
-workers a large share of their start (it imports `scipy.stats`, `scipy.interpolate` and
-more). This module runs the recursion in a few numpy operations per block of samples.
+``p = exp(lambda dt)``. `scipy.signal.lfilter` runs one in C, but importing
+`scipy.signal` was most of a survey worker's start (it imports `scipy.stats`,
+`scipy.interpolate` and more). This module runs the recursion in a few numpy operations
+per block of samples.
 """
 
 from __future__ import annotations
@@ -25,6 +25,9 @@ MAX_GROWTH = 300.0
 #: below `TAIL`: far below the rounding of its largest term.
 MIN_BLOCK = 64
 TAIL = 2.0**-64
+#: Longest block: its power tables (cached per pole) stay at most 2 MiB each, whatever the
+#: length of the signal.
+MAX_BLOCK = 2**16
 
 
 def first_order(poles: np.ndarray, forcing: np.ndarray) -> np.ndarray:
@@ -33,7 +36,8 @@ def first_order(poles: np.ndarray, forcing: np.ndarray) -> np.ndarray:
     Parameters
     ----------
     poles : numpy.ndarray
-        ``p`` of each mode, complex, ``|p| < 1`` (a stable mode), shape ``(m,)``.
+        ``p`` of each mode, complex, ``|p| <= 1`` (a stable mode; else ValueError),
+        shape ``(m,)``.
     forcing : numpy.ndarray
         ``f``: one signal of ``n`` samples shared by every mode, shape ``(n,)``, or one
         per mode, shape ``(m, n)``. Not modified.
@@ -50,17 +54,19 @@ def first_order(poles: np.ndarray, forcing: np.ndarray) -> np.ndarray:
     every block are one cumulative sum along the rows of an (blocks x L) array, with
     ``p^i = exp(i ln p)`` evaluated (a few ulp), not accumulated; only the value at each
     block's end is carried to the next block, in a loop over the blocks. ``L`` keeps
-    ``|p|^-L`` below ``exp(MAX_GROWTH)``. A mode that decays within a few samples
-    (``|p|^MIN_BLOCK < exp(-MAX_GROWTH)``) is instead the convolution of its forcing with
-    ``p^k``, ``k`` up to where ``|p|^k < TAIL``: the terms left out are below the rounding
-    of the sum. The result equals the plain recursion to rounding, as does
-    `scipy.signal.lfilter` on the same mode (closer than its direct form, whose
-    coefficients move lightly damped poles by their rounding).
+    ``|p|^-L`` below ``exp(MAX_GROWTH)``, and is at most `MAX_BLOCK`. A mode that decays
+    within a few samples (``|p|^MIN_BLOCK < exp(-MAX_GROWTH)``) is instead the
+    convolution of its forcing with ``p^k``, ``k`` up to where ``|p|^k < TAIL``: the terms
+    left out are below the rounding of the sum. The result equals the plain recursion to
+    rounding, as does `scipy.signal.lfilter` on the same mode (closer than its direct
+    form, whose coefficients move lightly damped poles by their rounding).
     """
     poles = np.asarray(poles, dtype=complex).ravel()
+    if not np.all(np.abs(poles) <= 1.0):
+        raise ValueError(f"poles: expected |p| <= 1 (stable modes), got {poles.tolist()}")
     forcing = np.asarray(forcing)
     n = forcing.shape[-1]
-    if forcing.ndim == 2 and forcing.shape[0] != poles.size or forcing.ndim > 2:
+    if forcing.ndim > 2 or (forcing.ndim == 2 and forcing.shape[0] != poles.size):
         raise ValueError(f"forcing: expected ({poles.size}, n) or (n,), got {forcing.shape}")
     out = np.empty((poles.size, n), dtype=complex)
     for j, pole in enumerate(poles.tolist()):
@@ -75,7 +81,7 @@ def _mode(pole: complex, forcing: np.ndarray) -> np.ndarray:
     decay = -math.log(abs(pole))  # per sample, > 0 for a stable mode
     if decay * MIN_BLOCK > MAX_GROWTH:
         return _convolved(pole, forcing)
-    length = max(1, min(n, int(MAX_GROWTH / decay) if decay > 0 else n))
+    length = max(1, min(n, MAX_BLOCK, int(MAX_GROWTH / decay) if decay > 0 else n))
     blocks = -(-n // length)
     power, inverse = _powers(pole, length)
     work = np.zeros(blocks * length, dtype=complex)
@@ -101,7 +107,7 @@ def _convolved(pole: complex, forcing: np.ndarray) -> np.ndarray:
     return np.convolve(forcing.astype(complex), kernel)[: forcing.size]
 
 
-@lru_cache(maxsize=64)
+@lru_cache(maxsize=16)
 def _powers(pole: complex, length: int) -> tuple[np.ndarray, np.ndarray]:
     """``p^i`` and ``p^-i`` for ``i < length``, read-only; cached, as a survey runs the same
     car at the same step over every file.
@@ -109,10 +115,9 @@ def _powers(pole: complex, length: int) -> tuple[np.ndarray, np.ndarray]:
     ``p^i = exp(i r)`` with ``r = ln p``; ``i r`` rounded would err by up to
     ``|i r| eps``, that is ``MAX_GROWTH eps`` relative in ``exp``. So ``r`` is split into
     ``r_hi`` (26 bits of each part: ``i r_hi`` is exact for ``i < 2^26``) and
-    ``r_lo = r - r_hi``, and ``p^i = exp(i r_hi) exp(i r_lo)``: a few ulp.
+    ``r_lo = r - r_hi``, and ``p^i = exp(i r_hi) exp(i r_lo)``: a few ulp (`length` is at
+    most `MAX_BLOCK`).
     """
-    if length >= 2**26:
-        raise ValueError(f"length: at most 2^26 - 1 samples per block, got {length}")
     rate = complex(np.log(complex(pole)))
     high = complex(_high(rate.real), _high(rate.imag))
     low = rate - high

@@ -20,17 +20,14 @@ from roadprofile.survey.executors import DASK_WORKER_CONFIG
 from roadprofile.survey.table import COLUMNS, TEXT_COLUMNS, read_table, unpack
 from roadprofile.survey.work import survey_file, survey_files
 
+from .roads import two_tracks
+
 SEGMENT_M = 100.0
 WINDOW_M = 400.0
 LENGTHS_M = (300.0, 420.0, 500.0)
 
 
-def tracks(length, seed):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        left = rp.synthesize("B", length=length, dx=0.25, seed=seed)
-        right = rp.synthesize("C", length=length, dx=0.25, seed=seed + 100)
-    return left.derive(name="LEFT", step="left"), right.derive(name="RIGHT", step="right")
+tracks = two_tracks
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,6 @@ length only."""
 
 import json
 import os
-import warnings
 
 import numpy as np
 import pandas as pd
@@ -16,16 +15,13 @@ from roadprofile.app import documents
 from roadprofile.app.cli import EXIT_BAD_INPUT, EXIT_OK, EXIT_SOME_FAILED
 from roadprofile.survey.table import COLUMNS
 
+from .roads import two_tracks
+
 SEGMENT_M = 100.0
 FT = 0.3048
 
 
-def _tracks(length, seed):
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore")
-        left = rp.synthesize("B", length=length, dx=0.25, seed=seed)
-        right = rp.synthesize("C", length=length, dx=0.25, seed=seed + 100)
-    return left.derive(name="LEFT", step="left"), right.derive(name="RIGHT", step="right")
+_tracks = two_tracks
 
 
 @pytest.fixture(scope="module")

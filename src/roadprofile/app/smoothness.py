@@ -23,6 +23,7 @@ if TYPE_CHECKING:
     from roadprofile.smoothness.profilograph import ProfileIndex
 
 __all__ = [
+    "DEFAULT_BASE_LENGTH_M",
     "DEFAULT_SEGMENT_M",
     "DEFAULT_THRESHOLD",
     "Smoothness",
@@ -38,6 +39,8 @@ DEFAULT_SEGMENT_M = SEGMENT_LENGTH_M["si"]
 #: (FHWA FLH 401.16, Iowa DOT 2317); no public one fixing 160 in/mi could be verified: it is
 #: a default to start from, not a standard's number: pass yours.
 DEFAULT_THRESHOLD = "160 in/mi"
+#: Base length [m] of the continuous IRI whose localized roughness is reported: 25 ft.
+DEFAULT_BASE_LENGTH_M = 7.62
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -107,7 +110,7 @@ def smoothness(
     *,
     pair: tuple[str, str] | None = None,
     segment_length: float = DEFAULT_SEGMENT_M,
-    base_length: float = 7.62,
+    base_length: float = DEFAULT_BASE_LENGTH_M,
     threshold: str | tuple[float, str] = DEFAULT_THRESHOLD,
     blanking_band: float | None = None,
 ) -> Smoothness:

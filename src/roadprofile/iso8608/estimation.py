@@ -26,8 +26,9 @@ _NEGLIGIBLE = 1e-6
 _PAD = 32
 _EXACT_BINS = 64
 _REACH = 32
-# the longest zero-padded FFT `_dft_at` takes (points); above, a chirp z-transform
-_MAX_PADDED_FFT = 2**21
+# the longest zero-padded FFT `_dft_at` takes (points: 4 MiB a column); above, a chirp
+# z-transform
+_MAX_PADDED_FFT = 2**18
 _OUTSIDE_SHARE = 0.01
 # the detrending of each segment: the polynomial degrees it removes
 _DETREND_TERMS = {"constant": 1, "linear": 2, False: 0}

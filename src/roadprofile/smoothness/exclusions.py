@@ -27,6 +27,7 @@ __all__ = [
     "note",
     "of",
     "overlapping",
+    "renamed",
     "shared",
 ]
 
@@ -105,6 +106,20 @@ def checked(stretches: Iterable) -> tuple[Exclusion, ...]:
     say. Returns them sorted by start; raises the ProfileError `exclude` would.
     """
     return tuple(_sorted([_stretch(item) for item in _items(stretches)]))
+
+
+def renamed(
+    error: ProfileError, parameter: str, *, within: str | None = None, where: str | None = None
+) -> ProfileError:
+    """The error of `exclude` or `checked`, which name their argument ``stretches``, as the
+    error of the option or parameter `parameter` that gave the stretches: ``parameter:
+    [within: ]what``, or ``where: parameter: ...`` (a manifest line, then no parameter).
+    """
+    text = str(error).removeprefix("stretches: ")
+    message = f"{parameter}: {within}: {text}" if within else f"{parameter}: {text}"
+    if where:
+        return ProfileError(f"{where}: {message}")
+    return ProfileError(message, parameter=parameter)
 
 
 def _sorted(rows: list) -> list:

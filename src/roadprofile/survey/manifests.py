@@ -243,7 +243,7 @@ def _exclusions(manifest: Path, row: dict, folder: str | None, units: str) -> tu
     (`roadprofile.smoothness.exclusion_text`).
     """
     from roadprofile.smoothness.exclusion_text import parse_list, read_sidecar
-    from roadprofile.smoothness.exclusions import checked
+    from roadprofile.smoothness.exclusions import checked, renamed
 
     found = parse_list(row.get("exclusions", ""), units, parameter="exclusions")
     name = row.get("exclusions_file", "").strip()
@@ -269,6 +269,4 @@ def _exclusions(manifest: Path, row: dict, folder: str | None, units: str) -> tu
     try:
         return checked(found)
     except ProfileError as exc:
-        raise ProfileError(
-            "exclusions: " + str(exc).removeprefix("stretches: "), parameter="exclusions"
-        ) from None
+        raise renamed(exc, "exclusions") from None

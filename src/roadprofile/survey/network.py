@@ -171,11 +171,9 @@ def _everywhere(exclusions) -> tuple:
     """The stretches [m] `survey` leaves out of every file, checked (`exclusions.checked`)."""
     if exclusions is None:
         return ()
-    from roadprofile.smoothness.exclusions import checked
+    from roadprofile.smoothness.exclusions import checked, renamed
 
     try:
         return checked(exclusions)
     except ProfileError as exc:
-        raise ProfileError(
-            "exclusions: " + str(exc).removeprefix("stretches: "), parameter="exclusions"
-        ) from None
+        raise renamed(exc, "exclusions") from None

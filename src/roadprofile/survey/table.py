@@ -206,7 +206,9 @@ def write_part(path: Path, rows: list[dict]) -> None:
     What killed writers left in the folder is not looked for here: the survey does it
     once, as it opens the folder (a sweep per part read the whole folder each time).
     """
-    numbers = _floats([[row.get(column) for column in _PART_NUMBERS] for row in rows])
+    numbers = np.column_stack(
+        [_floats([row.get(column) for row in rows]) for column in _PART_NUMBERS]
+    )
     document = {
         "format": _PART_FORMAT,
         "columns": list(COLUMNS),

@@ -234,15 +234,14 @@ def _excluded(tracks: dict[str, Profile], stretches, where) -> dict[str, Profile
     """
     if not stretches:
         return tracks
-    from roadprofile.smoothness.exclusions import exclude
+    from roadprofile.smoothness.exclusions import exclude, renamed
 
     found = {}
     for name, profile in tracks.items():
         try:
             found[name] = exclude(profile, stretches)
         except ProfileError as exc:
-            text = "exclusions: " + str(exc).removeprefix("stretches: ")
-            raise ProfileError(f"{where}: {text}" if where else text) from None
+            raise renamed(exc, "exclusions", where=where) from None
     return found
 
 

@@ -71,7 +71,7 @@ def apply(args: argparse.Namespace, files):
         Naming the option (or the sidecar's line) and the stretch, for a stretch
         `roadprofile.exclude` refuses (overlapping, outside the profile, end before start).
     """
-    from roadprofile.smoothness.exclusions import exclude
+    from roadprofile.smoothness.exclusions import exclude, renamed
 
     found = stretches(args)
     if not found:
@@ -85,8 +85,7 @@ def apply(args: argparse.Namespace, files):
             try:
                 excluded[channel] = exclude(profile, rows)
             except ProfileError as exc:
-                text = str(exc).removeprefix("stretches: ")
-                raise ProfileError(f"{option}: {label}: {text}", parameter=option) from None
+                raise renamed(exc, option, within=label) from None
         out.append((label, source, excluded))
     return out
 
@@ -103,7 +102,7 @@ def every_file(args: argparse.Namespace) -> list[tuple[float, float, str]] | Non
         Naming the option and the stretch, for stretches that overlap or end before they
         start (`roadprofile.exclusions.checked`), before any file is read.
     """
-    from roadprofile.smoothness.exclusions import checked
+    from roadprofile.smoothness.exclusions import checked, renamed
 
     found = stretches(args)
     if not found:
@@ -112,5 +111,4 @@ def every_file(args: argparse.Namespace) -> list[tuple[float, float, str]] | Non
     try:
         return list(checked([(start, end, reason) for start, end, reason, _ in found]))
     except ProfileError as exc:
-        text = str(exc).removeprefix("stretches: ")
-        raise ProfileError(f"{option}: {text}", parameter=option) from None
+        raise renamed(exc, option) from None

@@ -15,6 +15,7 @@ from roadprofile.app.cli.lengths import DISTANCE, HEIGHT, SEGMENT, Length
 from roadprofile.app.cli.option_groups import add_read_options, subparser
 from roadprofile.app.cli.output import tell
 from roadprofile.app.cli.status import ExitStatus
+from roadprofile.app.smoothness import DEFAULT_THRESHOLD
 from roadprofile.smoothness.grinder import Grinder
 
 __all__ = ["add_parser", "document", "plan_text", "run"]
@@ -45,7 +46,7 @@ def add_parser(sub) -> argparse.ArgumentParser:
     )
     grind.add_argument("path", metavar="FILE", help="a profile file, or -")
     grind.add_argument(
-        "--threshold", default="160 in/mi",
+        "--threshold", default=DEFAULT_THRESHOLD,
         help="localized-roughness threshold of the continuous IRI, with its unit "
         "(e.g. '2.5 m/km', '160 in/mi'; set your specification's)",
     )

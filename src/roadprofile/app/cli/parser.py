@@ -47,6 +47,7 @@ from roadprofile.app.cli.options import (
     SYNTHETIC_DX_M,
 )
 from roadprofile.app.cli.wording import OneLineParser
+from roadprofile.app.smoothness import DEFAULT_THRESHOLD
 
 __all__ = ["build_parser"]
 
@@ -250,7 +251,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="base length of the continuous IRI",
     )
     smooth.add_argument(
-        "--threshold", default="160 in/mi",
+        "--threshold", default=DEFAULT_THRESHOLD,
         help="localized-roughness threshold of the continuous IRI, with its unit "
         "(e.g. '2.5 m/km', '160 in/mi'; set your specification's)",
     )

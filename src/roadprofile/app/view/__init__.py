@@ -12,6 +12,7 @@ import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
+from roadprofile.app.smoothness import DEFAULT_BASE_LENGTH_M, DEFAULT_THRESHOLD
 from roadprofile.profile import Profile, ProfileError
 
 __all__ = ["view", "view_files"]
@@ -58,8 +59,8 @@ def view_files(
     title: str | None = None,
     units: str = "si",
     segment_length: float | None = None,
-    base_length: float = 7.62,
-    threshold="160 in/mi",
+    base_length: float = DEFAULT_BASE_LENGTH_M,
+    threshold=DEFAULT_THRESHOLD,
     pairs=None,
 ):
     """The viewer of `files` (``[(label, source, {channel: Profile})]``, as the command
@@ -91,8 +92,8 @@ def view(
     title: str | None = None,
     units: str = "si",
     segment_length: float | None = None,
-    base_length: float = 7.62,
-    threshold="160 in/mi",
+    base_length: float = DEFAULT_BASE_LENGTH_M,
+    threshold=DEFAULT_THRESHOLD,
     **read_options,
 ):
     """A self-contained interactive HTML viewer of road profiles, or of a survey table.

@@ -18,6 +18,7 @@ from collections.abc import Mapping, Sequence
 import numpy as np
 
 from roadprofile.app.conditions import IRI_BANDS, IRI_BANDS_SOURCE
+from roadprofile.app.smoothness import DEFAULT_BASE_LENGTH_M, DEFAULT_THRESHOLD
 from roadprofile.app.view.pack import FIRST_BIN, LEVEL_FACTOR, Grid, pack_grid
 from roadprofile.decimation import POINTS_PER_COLUMN
 from roadprofile.profile import Profile, ProfileError
@@ -201,8 +202,8 @@ def profile_content(
     title: str,
     units: str = "si",
     segment_length: float = 100.0,
-    base_length: float = 7.62,
-    threshold="160 in/mi",
+    base_length: float = DEFAULT_BASE_LENGTH_M,
+    threshold=DEFAULT_THRESHOLD,
     pairs: Sequence[tuple[str, str] | None] | None = None,
 ) -> dict:
     """The page data of the viewer of profile `files` (see the module docstring).
