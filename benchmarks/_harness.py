@@ -275,7 +275,7 @@ def python_env(path: Iterable[str] | None = None, **variables: str) -> dict[str,
 
     ``pip install .`` compiles the package; a checkout's ``src`` has no bytecode, and a
     shell with ``PYTHONDONTWRITEBYTECODE`` never writes it, so each cold run would compile
-    every module it imports again (0.3-0.5 s of a survey's or a report's start). The
+    every module it imports again (0.33 s of a survey process's start, measured). The
     bytecode goes to `PYCACHE` (``PYTHONPYCACHEPREFIX``); the first, untimed run of a case
     writes it.
     """
