@@ -1,16 +1,18 @@
 """roadprofile: longitudinal road profiles, from field files to ISO 8608 and IRI.
 
 The public names are re-exported here. They load on first use (PEP 562), so
-``import roadprofile`` stays fast and never imports matplotlib or statsmodels.
+``import roadprofile`` imports nothing heavy, not even numpy: the ``roadprofile``
+command starts its workers before numpy loads (`roadprofile.command`).
 """
 
 from roadprofile.lazy import lazy_package as _lazy_package
-from roadprofile.profile import Profile, ProfileError
 
 __version__ = "0.1.0"
 
 # public name -> module that defines it
 _EXPORTS = {
+    "Profile": "roadprofile.profile",
+    "ProfileError": "roadprofile.profile",
     "read": "roadprofile.io",
     "read_channels": "roadprofile.io",
     "write": "roadprofile.io",
@@ -53,7 +55,7 @@ _SUBMODULES = {
     "coherence": "roadprofile.synthesis.coherence",  # also imported as roadprofile.coherence
 }
 
-__all__ = ["Profile", "ProfileError", *_EXPORTS, *_SUBMODULES]
+__all__ = [*_EXPORTS, *_SUBMODULES]
 
 
 _lazy_package(__name__, _EXPORTS, _SUBMODULES)

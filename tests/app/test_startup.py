@@ -66,6 +66,20 @@ def test_import_vehicle_loads_nothing_heavy():
     assert json.loads(_run(code)) == []
 
 
+def test_the_survey_command_starts_its_workers_before_numpy_loads():
+    """`roadprofile.command` starts a survey's fork server first: what it imports to do so
+    (the package, `roadprofile.survey.startup`) must not load numpy, or the workers' own
+    imports would wait for it (about 0.15 s)."""
+    code = (
+        "import sys, json\n"
+        "import roadprofile, roadprofile.command, roadprofile.survey.startup\n"
+        "print(json.dumps([m for m in ('numpy', 'pandas', 'scipy') if m in sys.modules]))\n"
+    )
+    assert json.loads(_run(code)) == []
+    code = "import roadprofile as rp\nprint(rp.Profile.__module__, rp.ProfileError.__name__)\n"
+    assert _run(code).split() == ["roadprofile.profile", "ProfileError"]
+
+
 def test_vehicle_names_are_the_functions_after_a_lazy_import():
     code = (
         "import inspect, vehicle\n"
