@@ -116,6 +116,34 @@ def test_irls_equals_statsmodels_glm_on_weighted_offset_designs(seed):
     np.testing.assert_allclose(fast.conf_int(0.05), reference.conf_int(0.05), rtol=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(12))
+def test_a_level_alone_in_closed_form_equals_statsmodels_and_the_irls(seed):
+    # the design of a fixed waviness: one column of ones, an offset, weights or not
+    rng = np.random.default_rng(100 + seed)
+    size = int(rng.integers(2, 300))
+    x = np.sort(rng.uniform(-4.0, 3.0, size))
+    exog = np.ones((size, 1))
+    offset = -2.0 * x + (rng.normal(0.0, 0.05, size) if seed % 2 else 0.0)
+    weights = np.where(rng.random(size) < 0.2, 0.5, 1.0) if seed % 3 else None
+    y = np.exp(-9.0 - 2.0 * x) * rng.gamma(1.0 + seed, 1.0 / (1.0 + seed), size)
+    fast = regression.numpy_glm(y, exog, offset=offset, var_weights=weights)
+    assert fast.iterations == 0  # the closed form: nothing iterated
+    for reference in (
+        regression.statsmodels_glm(y, exog, offset=offset, var_weights=weights),
+        irls.gamma_log_irls(y, exog, offset=offset, var_weights=weights),
+    ):
+        for name in ("params", "normalized_cov_params", "resid_pearson", "bse"):
+            np.testing.assert_allclose(
+                getattr(fast, name), getattr(reference, name), rtol=1e-12, atol=1e-14
+            )
+        assert fast.scale == pytest.approx(reference.scale, rel=1e-12)
+        np.testing.assert_allclose(fast.conf_int(0.05), reference.conf_int(0.05), rtol=1e-12)
+    # independent of both: the score is zero, sum v (y / mu - 1) = 0 (McCullagh & Nelder 8.3)
+    mu = np.exp(fast.params[0] + offset)
+    v = np.ones(size) if weights is None else weights
+    assert abs(np.sum(v * (y / mu - 1.0))) <= 1e-12 * size
+
+
 def test_irls_solves_the_gamma_log_link_estimating_equations():
     # independent of statsmodels: at the fit, sum (y / mu - 1) x = 0 (McCullagh & Nelder 8.3)
     rng = np.random.default_rng(7)

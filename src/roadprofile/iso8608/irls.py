@@ -1,7 +1,8 @@
-"""Gamma GLMs with log link by IRLS in plain numpy, step for step as statsmodels' GLM.fit.
+"""Gamma GLMs with log link in plain numpy: by IRLS, step for step as statsmodels' GLM.fit,
+or, for a level alone, in closed form.
 
-`gamma_log_irls` fits; `GlmFit` holds what the fits of `regression` read of a GLM result,
-under statsmodels' names.
+`gamma_log_irls` fits; `gamma_log_level` fits a level (one constant column) at once;
+`GlmFit` holds what the fits of `regression` read of a GLM result, under statsmodels' names.
 """
 
 from __future__ import annotations
@@ -223,3 +224,73 @@ def gamma_log_irls(
     resid_pearson = resid_pearson / np.sqrt(_variance(mu))
     covariance = np.dot(pinv, np.transpose(pinv))
     return GlmFit(params, covariance, float(scale), resid_pearson, converged, iterations)
+
+
+def gamma_log_level(
+    endog: np.ndarray, offset: np.ndarray | None = None, var_weights: np.ndarray | None = None
+) -> GlmFit:
+    """Gamma GLM with log link of a level alone (a design of one constant column), in
+    closed form; what `gamma_log_irls` converges to, without its iterations.
+
+    With ``mu_i = exp(b + o_i)`` the estimating equation ``sum_i v_i (y_i / mu_i - 1) = 0``
+    has the one root ``exp(b) = sum_i v_i y_i exp(-o_i) / sum_i v_i``: the (weighted) mean
+    ratio of the responses to the offset's curve. Its working weights are all 1 (for the
+    gamma variance and the log link, ``1 / (g'(mu)^2 V(mu)) = 1``), so the covariance over
+    the scale is ``1 / sum_i v_i``, and the dispersion is Pearson's chi-square over
+    ``n - 1``, as in `gamma_log_irls`. The level agrees with the IRLS (and statsmodels) to
+    rounding (tests/iso8608/test_fast_fit.py), in a tenth of its time: the survey fits four
+    class windows a file.
+
+    Parameters
+    ----------
+    endog : ndarray
+        The responses, above 0.
+    offset : ndarray, optional
+        Added to the linear predictor (``-w ln(n/n0)`` and the estimator's bias, for the
+        ISO 8608 level at a fixed waviness).
+    var_weights : ndarray, optional
+        Variance weights.
+
+    Returns
+    -------
+    GlmFit
+        ``converged`` True and ``iterations`` 0: nothing is iterated.
+
+    Raises
+    ------
+    ValueError
+        With `gamma_log_irls`'s message where its first deviance would be nan (levels
+        whose ratios overflow or vanish), or where the level is not finite.
+
+    References
+    ----------
+    P. McCullagh, J. A. Nelder, Generalized Linear Models, 2nd ed., Chapman & Hall (1989),
+    ch. 8.3 (the gamma log-likelihood and its score).
+    """
+    y = np.asarray(endog, dtype=np.float64)
+    weights = None if var_weights is None else np.asarray(var_weights, dtype=np.float64)
+    curve = np.ones_like(y) if offset is None else np.exp(np.asarray(offset, dtype=np.float64))
+    ratio = y / curve
+    level = float(ratio.mean() if weights is None else (weights @ ratio) / weights.sum())
+    with np.errstate(all="ignore"):
+        params = np.array([np.log(level)])
+        lin_pred = params[0] if offset is None else params[0] + np.asarray(offset, dtype=float)
+        mu = np.exp(lin_pred)
+        # Pearson's residuals and chi-square by `gamma_log_irls`'s operations: the same
+        # values, and the same nan where its squares underflow (levels beyond any road's)
+        resid = y - mu
+        squares = resid * resid
+        if weights is not None:
+            squares = squares * weights
+            resid = resid * np.sqrt(weights)
+        scale = float((squares / _variance(mu)).sum() / (y.size - 1)) if y.size > 1 else np.inf
+        resid_pearson = resid / np.sqrt(_variance(mu))
+        deviance = _deviance(y, mu, weights, scale)
+    if not np.isfinite(params[0]) or np.isnan(deviance):
+        raise ValueError(
+            "The first guess on the deviance function returned a nan.  This could be a "
+            "boundary  problem and should be reported."
+        )
+    total = float(y.size if weights is None else weights.sum())
+    covariance = np.array([[1.0 / total]])
+    return GlmFit(params, covariance, scale, resid_pearson, True, 0)

@@ -13,7 +13,7 @@ import numpy as np
 
 from roadprofile.iso8608.classtable import N0, W
 from roadprofile.iso8608.estimation import BandMeans, Estimator
-from roadprofile.iso8608.irls import GlmFit, gamma_log_irls
+from roadprofile.iso8608.irls import GlmFit, gamma_log_irls, gamma_log_level
 
 # confidence level of the intervals
 _CONFIDENCE = 0.95
@@ -109,7 +109,12 @@ def statsmodels_glm(endog, exog, offset=None, var_weights=None, start_params=Non
 
 
 def numpy_glm(endog, exog, offset=None, var_weights=None, start_params=None) -> GlmFit:
-    """The same fit as `statsmodels_glm`, by `irls.gamma_log_irls` (statsmodels' steps)."""
+    """The same fit as `statsmodels_glm`: a level alone (one column of ones: the level at a
+    fixed waviness) in closed form (`irls.gamma_log_level`), equal to it to rounding;
+    anything else by `irls.gamma_log_irls` (statsmodels' steps)."""
+    exog = np.asarray(exog, dtype=np.float64)
+    if exog.ndim == 2 and exog.shape[1] == 1 and np.all(exog == 1.0):
+        return gamma_log_level(endog, offset, var_weights)
     return gamma_log_irls(endog, exog, offset, var_weights, start_params)
 
 
