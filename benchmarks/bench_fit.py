@@ -7,8 +7,8 @@ not judged).
 A class-B road (`rp.synthesize`) of ``--windows`` km at 0.25 m is cut into 1 km windows as
 ``roadprofile survey`` cuts its class windows (`Profile.segment`, the band up to the
 Nyquist frequency, 2 cycles/m). Each case fits every window; the times printed are per
-window. ``rp.iso8608.fit`` runs its gamma GLMs by IRLS in numpy
-(`roadprofile.iso8608.irls`); ``fitting.statsmodels_fit`` is the same fit on statsmodels'
+window. ``rp.iso8608.fit`` runs its gamma GLMs in numpy (`roadprofile.iso8608.irls`): the
+level at a fixed w in closed form, the rest by IRLS; ``fitting.statsmodels_fit`` is the same fit on statsmodels'
 GLM, the reference it must equal. Both are timed on the windows' PSDs (the fit alone) for
 the three paths (w = 2, w fitted, raw values), and on the profile windows (the PSD,
 ``rp.psd`` with linear detrending, and the fit: what the survey pays per window), with
@@ -80,8 +80,12 @@ def glm_table(spectrum, rounds: int):
     start = [np.log(np.mean(y / np.exp(offset)))]
     family = families.Gamma(link=families.links.Log())
     built = GLM(y, exog, family=family, offset=offset)
+    irls = importlib.import_module("roadprofile.iso8608.irls")
     calls = {
-        "numpy IRLS (irls.gamma_log_irls)": lambda: regression.numpy_glm(
+        "numpy closed form (irls.gamma_log_level)": lambda: regression.numpy_glm(
+            y, exog, offset=offset, start_params=start
+        ),
+        "numpy IRLS (irls.gamma_log_irls)": lambda: irls.gamma_log_irls(
             y, exog, offset=offset, start_params=start
         ),
         "statsmodels GLM(...).fit": lambda: regression.statsmodels_glm(
@@ -100,8 +104,8 @@ def glm_table(spectrum, rounds: int):
         t.cpu = [s / 50 for s in t.cpu]
     return timing_table(
         timings,
-        peer="numpy IRLS (irls.gamma_log_irls)",
-        peer_label="numpy IRLS",
+        peer="numpy closed form (irls.gamma_log_level)",
+        peer_label="numpy level",
         cpu=True,
         title=f"\none GLM on the {y.size} band means of a window (w = 2), per call",
     )
