@@ -10,9 +10,9 @@ Nyquist frequency, 2 cycles/m). Each case fits every window; the times printed a
 window. ``rp.iso8608.fit`` runs its gamma GLMs in numpy (`roadprofile.iso8608.irls`): the
 level at a fixed w in closed form, the rest by IRLS; ``fitting.statsmodels_fit`` is the
 same fit on statsmodels' GLM, the reference it must equal. Both are timed on the windows'
-PSDs (the fit alone) for the three paths (w = 2, w fitted, raw values), and on the profile windows (the PSD,
-``rp.psd`` with linear detrending, and the fit: what the survey pays per window), with
-``rp.psd`` alone beside them.
+PSDs (the fit alone) for the three paths (w = 2, w fitted, raw values), and on the
+profile windows (the PSD, ``rp.psd`` with linear detrending, and the fit: what the survey
+pays per window), with ``rp.psd`` alone beside them.
 
 The machine may be shared: the cases run round-robin in one process (every case once per
 round, after a warm-up), best and median of the rounds, wall and CPU time. The ratio
