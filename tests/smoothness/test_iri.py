@@ -323,6 +323,23 @@ def test_hri_is_the_iri_of_the_averaged_paths_over_their_overlap():
     assert hri(left, right, segment_length=50.0).name == "hri_m_per_km"
 
 
+@pytest.mark.parametrize("cut", [0.0, 20.0])
+def test_mri_per_segment_is_the_mean_of_the_two_paths_iris_over_their_overlap(cut):
+    # the per-segment mean is taken of the values (one grid: the same segments), and must
+    # equal what pandas' aligned arithmetic gives, bit for bit, with the same segments
+    left = brownian_road(length=330.0, seed=3)
+    right_long = brownian_road(length=330.0 + cut, seed=4)
+    right = rp.Profile(right_long.elevation, 0.25, start=-cut)
+    found = mri(left, right, segment_length=50.0)
+    shared = rp.Profile(right_long.elevation[int(cut / 0.25) :], 0.25)
+    reference = 0.5 * (iri(left, segment_length=50.0) + iri(shared, segment_length=50.0))
+    assert found.index.equals(reference.index) and found.name == "mri_m_per_km"
+    assert np.array_equal(found.to_numpy(), reference.to_numpy())
+    summary = IRI.mri_summary(left, right, segment_length=50.0)
+    assert np.array_equal(summary.segments.to_numpy(), reference.to_numpy())
+    assert summary.segments.index.equals(reference.index)
+
+
 def test_two_paths_on_different_grids_are_refused():
     left = brownian_road(seed=1)
     with pytest.raises(rp.ProfileError, match="spacing"):

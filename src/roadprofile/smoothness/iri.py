@@ -205,7 +205,21 @@ def mri(left: Profile, right: Profile, **kwargs):
     .. [1] ASTM E1926-08 (MRI: the average of the IRIs of the two wheel paths).
     """
     left, right = quartercar.overlap(*exclusions.shared(left, right))
-    return _named(0.5 * (iri(left, **kwargs) + iri(right, **kwargs)), "mri_m_per_km", left)
+    return _named(_mean(iri(left, **kwargs), iri(right, **kwargs)), "mri_m_per_km", left)
+
+
+def _mean(a, b):
+    """``0.5 (a + b)`` of the IRIs of two paths cut to one grid (`quartercar.overlap`).
+
+    Per segment, their segments are the same (`roadprofile.segments.lay` of one start,
+    spacing and length): the mean is that of the values, in the index of `a`, without
+    pandas aligning two equal IntervalIndexes (0.1 ms), and the same numbers.
+    """
+    if not isinstance(a, pd.Series):
+        return 0.5 * (a + b)
+    if len(a) != len(b):  # cannot be, on one grid: pandas' alignment would hide it
+        raise ValueError(f"per-segment IRIs of {len(a)} and {len(b)} segments on one grid")
+    return pd.Series(0.5 * (a.to_numpy() + b.to_numpy()), index=a.index, name=a.name)
 
 
 def _named(value, name: str, profile: Profile):
@@ -317,7 +331,7 @@ def mri_summary(left: Profile, right: Profile, *, segment_length: float, **kwarg
     left, right = quartercar.overlap(*exclusions.shared(left, right))
     a = iri_summary(left, segment_length=segment_length, **kwargs)
     b = iri_summary(right, segment_length=segment_length, **kwargs)
-    segments = _named(0.5 * (a.segments + b.segments), "mri_m_per_km", left)
+    segments = _named(_mean(a.segments, b.segments), "mri_m_per_km", left)
     return IriSummary(0.5 * (a.overall + b.overall), segments)
 
 
