@@ -217,7 +217,7 @@ def test_a_spoilt_part_is_no_part_and_its_file_is_surveyed_again(network, tmp_pa
 
 
 def test_a_part_keeps_odd_floats_and_refuses_what_is_not_one_of_its_format(tmp_path):
-    from roadprofile.survey.table import frame, read_part, write_part
+    from roadprofile.survey.table import Block, frame, frame_blocks, read_part, write_part
 
     odd = [0.1, -0.0, 5e-324, 1.7976931348623157e308, float("nan"), 1 / 3]
     rows = []
@@ -227,8 +227,10 @@ def test_a_part_keeps_odd_floats_and_refuses_what_is_not_one_of_its_format(tmp_p
         rows.append(row)
     path = tmp_path / "part.json"
     write_part(path, rows)
-    back = frame(read_part(path))
+    back = frame_blocks([read_part(path)])
     pd.testing.assert_frame_equal(back, frame(rows), check_exact=True)
+    write_part(path, Block.of(rows))  # a block writes the same part as its rows
+    assert frame_blocks([read_part(path)]).equals(back)
     assert np.signbit(back["iri_m_per_km"].to_numpy()[1])  # -0.0 stays -0.0
     document = json.loads(path.read_text())
     document["numbers"] = document["numbers"][:-8]  # bytes missing

@@ -527,7 +527,7 @@ def overlap(left: Profile, right: Profile) -> tuple[Profile, Profile]:
         If the spacings or the grids differ, or the paths do not overlap.
     """
     left, right = checked_profile(left), checked_profile(right)
-    if not np.isclose(left.dx, right.dx, rtol=1e-9, atol=0.0):
+    if not abs(left.dx - right.dx) <= 1e-9 * abs(right.dx):  # np.isclose's test, on floats
         raise ProfileError(
             f"left, right: expected the same spacing, got dx = {left.dx:g} m and {right.dx:g} m"
         )

@@ -16,7 +16,7 @@ from urllib.parse import urlsplit
 
 from roadprofile.profile import ProfileError
 from roadprofile.survey.pool import WORKER_DIED
-from roadprofile.survey.table import unpack
+from roadprofile.survey.table import Block, blocks
 from roadprofile.survey.work import error_row, survey_files
 
 __all__ = [
@@ -262,12 +262,12 @@ def resubmitted(executor, todo, tasks, *, tries: int = 2):
         for _ in range(tries):
             future = executor.submit(survey_files, [tasks[i]])
             try:
-                (rows,) = unpack(future.result())
+                (rows,) = blocks(future.result())
                 break
             except Exception as exc:
                 if not worker_died(exc):
                     raise
-                rows = [error_row(*tasks[i], WORKER_DIED)]
+                rows = Block.of([error_row(*tasks[i], WORKER_DIED)])
             finally:
                 future.cancel()
         yield i, rows

@@ -23,7 +23,7 @@ from roadprofile.survey.cluster import (  # re-exported: their home was here
     worker_died,
 )
 from roadprofile.survey.pool import new_pool, retried
-from roadprofile.survey.table import unpack
+from roadprofile.survey.table import Block, blocks
 from roadprofile.survey.work import survey_file, survey_files
 
 __all__ = [
@@ -42,7 +42,8 @@ BATCHES_PER_SURVEY = 32
 
 
 class Completed:
-    """(index, rows) of the tasks `todo`, as they complete; its length is their number.
+    """(index, rows) of the tasks `todo`, as they complete, the rows of a file as a
+    `roadprofile.survey.table.Block`; its length is their number.
 
     `tasks` are the ``(path, options)`` of `survey_file`; `executor` a
     `concurrent.futures.Executor`, a `distributed.Client` or None (a process pool of
@@ -62,13 +63,13 @@ class Completed:
     def __len__(self) -> int:
         return len(self.todo)
 
-    def __iter__(self) -> Iterator[tuple[int, list[dict]]]:
+    def __iter__(self) -> Iterator[tuple[int, Block]]:
         if not self.todo:
             return
         executor, owned = self.executor, None
         if executor is None and self.workers == 1:
             for i in self.todo:
-                yield i, survey_file(*self.tasks[i])
+                yield i, Block.of(survey_file(*self.tasks[i]))
             return
         count = min(self.workers or os.cpu_count() or 1, len(self.todo))
         if executor is None:
@@ -107,7 +108,7 @@ class Completed:
                         raise
                     killed.extend(futures[future])
                     continue
-                yield from zip(futures[future], unpack(packed), strict=True)
+                yield from zip(futures[future], blocks(packed), strict=True)
             if broken:
                 if owned is not None:
                     owned.shutdown(wait=True)  # broken: its workers are gone or going

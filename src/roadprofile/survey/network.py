@@ -18,7 +18,15 @@ from roadprofile.io.atomic import check_folder, sweep_stale
 from roadprofile.profile import ProfileError
 from roadprofile.survey.executors import Completed, check_workers
 from roadprofile.survey.manifests import jobs as expand_sources
-from roadprofile.survey.table import LABELS, frame, part_path, read_part, with_units, write_part
+from roadprofile.survey.table import (
+    LABELS,
+    Block,
+    frame_blocks,
+    part_path,
+    read_part,
+    with_units,
+    write_part,
+)
 from roadprofile.unitsystem import check_units, default_segment_length
 
 __all__ = ["survey"]
@@ -146,11 +154,11 @@ def survey(
     refused = {i: job.pop("error") for i, job in enumerate(jobs) if "error" in job}
     tasks = [(job.pop("path"), {**common, **job}) for job in jobs]
     folder = Path(parts) if parts is not None else None
-    results: list[list[dict] | None] = [None] * len(tasks)
+    results: list[Block | None] = [None] * len(tasks)  # each file's rows, by column
     for i, error in refused.items():  # manifest lines not to be read: their error rows
         options = tasks[i][1]
-        results[i] = [{"source": options["source"], **{k: options[k] for k in LABELS}}]
-        results[i][0]["error"] = error
+        row = {"source": options["source"], **{k: options[k] for k in LABELS}, "error": error}
+        results[i] = Block.of([row])
     if folder is not None:
         check_folder(folder)  # the folder it goes into must exist, as for any output
         folder.mkdir(exist_ok=True)
@@ -160,11 +168,11 @@ def survey(
                 results[i] = read_part(part_path(folder, path, options))
     todo = [i for i, found in enumerate(results) if found is None]
     completed = Completed(todo, tasks, executor, workers)
-    for i, rows in progress(completed) if progress is not None else completed:
-        results[i] = rows
-        if folder is not None and not any(row.get("error") for row in rows):
-            write_part(part_path(folder, *tasks[i]), rows)
-    return with_units(frame([row for rows in results for row in rows or ()]), units)
+    for i, block in progress(completed) if progress is not None else completed:
+        results[i] = block
+        if folder is not None and not block.failed:
+            write_part(part_path(folder, *tasks[i]), block)
+    return with_units(frame_blocks([block for block in results if block is not None]), units)
 
 
 def _everywhere(exclusions) -> tuple:

@@ -17,7 +17,7 @@ from roadprofile.survey.startup import (
     start_workers_for,
     worker_context,
 )
-from roadprofile.survey.table import unpack
+from roadprofile.survey.table import Block, blocks
 from roadprofile.survey.work import error_row, survey_files
 from roadprofile.workers import PARENT_POLL_S, START_METHOD, die_with_parent, watch_parent
 
@@ -72,10 +72,10 @@ def retried(todo: Sequence[int], tasks: Sequence[tuple], workers: int) -> Iterat
             for future in finished:
                 i, pool = running.pop(future)
                 try:
-                    (rows,) = unpack(future.result())
+                    (rows,) = blocks(future.result())
                 except BrokenProcessPool:
                     pool.shutdown(wait=True)
-                    rows = [error_row(*tasks[i], WORKER_DIED)]
+                    rows = Block.of([error_row(*tasks[i], WORKER_DIED)])
                 else:
                     idle.append(pool)
                 yield i, rows

@@ -21,11 +21,14 @@ from roadprofile.profile import ProfileError
 from roadprofile.unitsystem import check_units, convert_name
 
 __all__ = [
+    "Block",
     "COLUMNS",
     "LABELS",
     "TEXT_COLUMNS",
     "US_COLUMNS",
     "frame",
+    "blocks",
+    "frame_blocks",
     "is_missing",
     "pack",
     "part_path",
@@ -78,7 +81,14 @@ US_COLUMNS = tuple(
 
 
 def frame(rows: list[dict]):
-    """The table of `rows`, with the same columns and dtypes however it was made.
+    """The table of `rows` (dicts keyed by `COLUMNS`), with the same columns and dtypes
+    however it was made: `frame_blocks` of their `Block`."""
+    return frame_blocks([Block.of(rows)])
+
+
+def frame_blocks(found: list[Block]):
+    """The table of the rows of `found`, one `Block` a file, in order: each number column
+    one float64 array, each text column of object dtype (None where empty).
 
     Its text is `table_text`: a file name that is not UTF-8 is written with ``\\xNN``.
     """
@@ -86,15 +96,60 @@ def frame(rows: list[dict]):
 
     data = {}
     for column in COLUMNS:
-        values = [row.get(column) for row in rows]
         if column in TEXT_COLUMNS:
-            cells = {}  # a file's source and labels repeat on each of its rows: made once
-            data[column] = pd.Series(
-                [v if v is None else _cell(v, cells) for v in values], dtype=object
-            )
+            cells: dict = {}  # a file's source and labels repeat on its rows: made once
+            values = [
+                v if v is None else _cell(v, cells)
+                for block in found
+                for v in block.columns[column]
+            ]
+            data[column] = pd.Series(values, dtype=object)
         else:
-            data[column] = pd.Series(_floats(values), dtype="float64")
+            parts = [block.columns[column] for block in found]
+            numbers = np.concatenate(parts) if parts else np.empty(0)
+            data[column] = pd.Series(numbers, dtype="float64")
     return pd.DataFrame(data, columns=list(COLUMNS))
+
+
+class Block:
+    """The rows of one file by column: what a worker sends back, a part holds and the table
+    is made of.
+
+    A float64 array per number column (NaN where empty) and a list per text column (None
+    where empty), each `count` long. Dicts, one per row, cost the survey's process about
+    half a millisecond a file to make, write as a part and put into the table; columns a
+    tenth of that.
+    """
+
+    __slots__ = ("count", "columns")
+
+    def __init__(self, count: int, columns: Mapping[str, Any]) -> None:
+        self.count, self.columns = int(count), dict(columns)
+
+    @classmethod
+    def of(cls, rows: list[dict]) -> Block:
+        """The block of `rows` (dicts keyed by `COLUMNS`, a missing key empty)."""
+        columns: dict[str, Any] = {}
+        for column in COLUMNS:
+            values = [row.get(column) for row in rows]
+            if column in TEXT_COLUMNS:
+                columns[column] = [v if v is None or type(v) is str else _text(v) for v in values]
+            else:
+                columns[column] = _floats(values)
+        return cls(len(rows), columns)
+
+    def rows(self) -> list[dict]:
+        """The rows as dicts keyed by `COLUMNS` (floats as Python floats)."""
+        columns = [
+            self.columns[c] if c in TEXT_COLUMNS else np.asarray(self.columns[c]).tolist()
+            for c in COLUMNS
+        ]
+        return [dict(zip(COLUMNS, values, strict=True)) for values in zip(*columns, strict=True)]
+
+    @property
+    def failed(self) -> bool:
+        """Whether a row is an error row (a file that could not be surveyed)."""
+        return any(self.columns["error"])
 
 
 def _floats(values: list) -> np.ndarray:
@@ -192,8 +247,9 @@ _PART_NUMBERS = tuple(column for column in COLUMNS if column not in TEXT_COLUMNS
 _PART_FORMAT = "roadprofile-survey-part/2"
 
 
-def write_part(path: Path, rows: list[dict]) -> None:
-    """Write the rows of one file as a part, atomically (as `write_table`).
+def write_part(path: Path, rows: Block | list[dict]) -> None:
+    """Write the rows of one file (a `Block`, or dicts) as a part, atomically (as
+    `write_table`).
 
     A part is a small JSON file: the text columns as lists, the number columns as the
     little-endian float64 bytes of a rows x columns array (base64), which keep every bit
@@ -206,24 +262,25 @@ def write_part(path: Path, rows: list[dict]) -> None:
     What killed writers left in the folder is not looked for here: the survey does it
     once, as it opens the folder (a sweep per part read the whole folder each time).
     """
-    numbers = np.column_stack(
-        [_floats([row.get(column) for row in rows]) for column in _PART_NUMBERS]
-    )
+    block = rows if isinstance(rows, Block) else Block.of(rows)
+    numbers = np.empty((block.count, len(_PART_NUMBERS)), dtype="<f8")
+    for j, column in enumerate(_PART_NUMBERS):
+        numbers[:, j] = block.columns[column]
     document = {
         "format": _PART_FORMAT,
         "columns": list(COLUMNS),
-        "rows": len(rows),
-        "text": {column: [row.get(column) for row in rows] for column in TEXT_COLUMNS},
-        "numbers": base64.b64encode(numbers.astype("<f8").tobytes()).decode("ascii"),
+        "rows": block.count,
+        "text": {column: block.columns[column] for column in TEXT_COLUMNS},
+        "numbers": base64.b64encode(numbers.tobytes()).decode("ascii"),
     }
     text = json.dumps(document, ensure_ascii=True)
     # the folder is swept once, by the survey that opens it (`roadprofile.io.atomic.sweep_stale`)
     atomic_write_bytes(path, text.encode("ascii"), durable=False, sweep=False)
 
 
-def read_part(path: Path) -> list[dict] | None:
-    """The rows of a part at `path`, or None if there is none (or it is not one: another
-    version's, truncated, or not a part at all; its file is then surveyed again)."""
+def read_part(path: Path) -> Block | None:
+    """The rows of a part at `path` (a `Block`), or None if there is none (or it is not
+    one: another version's, truncated, or not a part at all; its file is surveyed again)."""
     try:
         found = json.loads(path.read_bytes())
     except FileNotFoundError:
@@ -245,10 +302,10 @@ def read_part(path: Path) -> list[dict] | None:
             return None
     except (KeyError, TypeError, ValueError):
         return None
-    columns = {**text, **dict(zip(_PART_NUMBERS, numbers.T.tolist(), strict=True))}
-    ordered = (columns[column] for column in COLUMNS)
-    rows = [dict(zip(COLUMNS, values, strict=True)) for values in zip(*ordered, strict=True)]
-    return frame(rows).to_dict("records")
+    if any(v is not None and type(v) is not str for values in text.values() for v in values):
+        return None  # text cells are text or empty
+    floats = {column: numbers[:, j].astype(np.float64) for j, column in enumerate(_PART_NUMBERS)}
+    return Block(count, {column: (text | floats)[column] for column in COLUMNS})
 
 
 def _read(path: Path):
@@ -325,32 +382,29 @@ def _text_cells(table):
 
 
 def pack(results: list[list[dict]]) -> dict[str, Any]:
-    """The rows of each file of a batch by column (`unpack` gives them back)."""
-    rows = [row for rows in results for row in rows]
-    packed: dict[str, Any] = {"rows_per_file": [len(rows) for rows in results]}
-    for column in COLUMNS:
-        values = [row.get(column) for row in rows]
-        if column in TEXT_COLUMNS:
-            packed[column] = [v if v is None or type(v) is str else _text(v) for v in values]
-        else:
-            packed[column] = _floats(values)
-    return packed
+    """The rows of each file of a batch by column (`blocks` and `unpack` give them back)."""
+    batch = Block.of([row for rows in results for row in rows])
+    return {"rows_per_file": [len(rows) for rows in results], **batch.columns}
 
 
 def _text(value) -> str | None:
     return None if is_missing(value) else str(value)
 
 
-def unpack(packed: Mapping[str, Any]) -> list[list[dict]]:
-    """The rows of each file of a batch `survey_files` packed (keyed by `COLUMNS`)."""
-    columns = {
-        c: packed[c] if c in TEXT_COLUMNS else np.asarray(packed[c]).tolist() for c in COLUMNS
-    }
-    rows = [
-        dict(zip(COLUMNS, values, strict=True)) for values in zip(*columns.values(), strict=True)
-    ]
+def blocks(packed: Mapping[str, Any]) -> list[Block]:
+    """The `Block` of each file of a batch `survey_files` packed."""
     found, start = [], 0
     for count in packed["rows_per_file"]:
-        found.append(rows[start : start + count])
-        start += count
+        stop = start + count
+        columns = {
+            c: packed[c][start:stop] if c in TEXT_COLUMNS else np.asarray(packed[c])[start:stop]
+            for c in COLUMNS
+        }
+        found.append(Block(count, columns))
+        start = stop
     return found
+
+
+def unpack(packed: Mapping[str, Any]) -> list[list[dict]]:
+    """The rows of each file of a batch `survey_files` packed (dicts keyed by `COLUMNS`)."""
+    return [block.rows() for block in blocks(packed)]
