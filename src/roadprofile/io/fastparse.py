@@ -180,9 +180,63 @@ def parse_rows(
     if int(pd.__version__.split(".")[0]) < 3:  # exact floats, the default from pandas 3 on
         options = {"float_precision": "round_trip", **options}
     threads = thread_count(stop - start)
+    if threads == 1 and stop - start <= SMALL_BYTES:
+        found = _parse_small(source, start, stop, options, forbidden=forbidden, rows=rows,
+                             width=width, keep=keep, nan=nan)
+        if found is not _LARGE:
+            return found
     with ThreadPoolExecutor(threads) if threads > 1 else contextlib.nullcontext() as pool:
         return _parse_ranges(source, start, stop, options, pool, threads, forbidden=forbidden,
                              rows=rows, width=width, keep=keep, nan=nan)
+
+
+# a data block of at most this many bytes (and `PARSE_ROWS` lines) is read whole and parsed
+# by one call, with none of the chunks' machinery (a Window, a reader per chunk, a frame's
+# columns looked up by position): a tenth of the parsing time of a file of 8,000 rows
+SMALL_BYTES = 1 << 22
+_LARGE = object()  # what `_parse_small` says of a block of more than `PARSE_ROWS` lines
+
+
+def _parse_small(source, start, stop, options, *, forbidden, rows, width, keep, nan):
+    """`parse_rows` of a block of at most `SMALL_BYTES`, read at once and parsed by one
+    ``read_csv`` call; `_LARGE` for one of more than `PARSE_ROWS` lines, whose chunks
+    `_parse_ranges` parses (each inferring its columns' types on its own, as it always did).
+
+    The same tables as the chunks give: one chunk of the same lines, the same checks (the
+    `forbidden` and non-ASCII bytes refused before anything is parsed, as the Window would
+    end the stream at them), the same columns (copies of the frame's, owned by the caller).
+    """
+    import io
+
+    import pandas as pd
+
+    block = source.pread(stop - start, start)
+    if len(block) != stop - start or not block.isascii() or any(b in block for b in forbidden):
+        return None
+    # the rows the caller declares, else one a line end (LF), as `_line_ranges` counts them
+    lines = _line_ends(block) + 1 if rows is None else rows
+    if lines < 1:
+        return None
+    try:  # a row more than a chunk holds says that the block is no one chunk
+        frame = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False,
+                            engine="c", low_memory=False, nrows=PARSE_ROWS + 1, **options)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError, UnicodeDecodeError):
+        return None
+    del block
+    if len(frame) > PARSE_ROWS:
+        return _LARGE
+    count = frame.shape[1]
+    chosen = list(range(count)) if keep is None else list(keep)
+    if (len(frame) != lines or (width is not None and count != width)
+            or any(j >= count for j in chosen)):
+        return None
+    values = [float_column(series) for _, series in frame.items()]
+    if any(v is None for v in values):
+        return None  # text among the numbers
+    found = any(np.isnan(v).any() for v in values)
+    if found and not nan:
+        return None
+    return [np.array(values[j], dtype=np.float64, copy=True) for j in chosen], found
 
 
 def _parse_ranges(source, start, stop, options, pool, parts, *, forbidden, rows, width, keep,
