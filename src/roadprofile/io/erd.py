@@ -25,7 +25,7 @@ from __future__ import annotations
 import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 
@@ -95,18 +95,12 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
     http://www.umtri.umich.edu/divisionPage.php?pageID=118 (the format of the RoadRuf
     and ProVAL software and of LTPP profile data).
     """
-    lines, body = _head(source)
-    if lines is None:
-        lines = decode_text(path, source.data, "ERD").splitlines()
-    if not lines or not lines[0].strip().upper().startswith("ERDFILEV"):
-        first = lines[0][:40] if lines else ""
-        raise ProfileError(f"{path}: line 1 is {first!r}; expected an ERD file starting {MAGIC}")
-    nchan, nrows, layout, dx = _line2(path, lines, len(source))
-    end = _find_end(path, lines)
-    header = _keywords(lines[2:end])
-    names = _channel_field(header.get("SHORTNAM"), nchan) or [f"channel {i}" for i in range(nchan)]
-    long_names = _channel_field(header.get("LONGNAME"), nchan, width=None)
-    index = _pick_channel(path, channel, names, long_names)
+    head = _header(path, source)
+    if isinstance(head, str):
+        raise ProfileError(f"{path}: line 1 is {head!r}; expected an ERD file starting {MAGIC}")
+    lines, body, nchan, nrows, layout, dx, end, header = head[:8]
+    names = list(head.names)
+    index = _pick_channel(path, channel, names, head.long_names)
     elevation = None if body is None else fast_channel(source, body, nrows, nchan, index)
     fast = elevation is not None
     if not fast:  # the careful path, on every line
@@ -126,7 +120,9 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
                 f"values) but {values.size} follow END; expected the count line 2 declares"
             )
         elevation = values.reshape(nrows, nchan)[:, index]
-    history, fields = _header_fields(lines[2:end])
+    history, fields = (list(head.history), dict(head.fields)) if fast else _header_fields(
+        lines[2:end]
+    )
 
     notes: list[str] = []
     given_x, given_z = split_units(units)
@@ -142,8 +138,7 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
     fx, ux = resolve_unit(xunits[0] if xunits else None, given_x, "distance", str(path), notes)
     fz, uz = resolve_unit(declared_z, given_z, "elevation", str(path), notes)
     start = _start(path, header.get("XSTART"), notes)
-    gaps = next((parse_gaps(line[_KEY_WIDTH:]) for line in lines[2:end]
-                 if line[:_KEY_WIDTH].strip().upper() == GAPS), None)
+    gaps = head.gaps if fast else _gaps(lines[2:end])
     meta = {
         "source": str(path),
         "format": "erd",
@@ -168,6 +163,54 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
         meta=meta,
         notes=notes,
     )
+
+
+class _Header(NamedTuple):
+    """What the header of an ERD file says, the same for each of its channels."""
+
+    lines: list[str]  # the header's lines (all the file's, if `body` is None)
+    body: int | None  # the offset of the data after END; None: the careful path reads
+    nchan: int
+    nrows: int
+    layout: int
+    dx: float
+    end: int  # the line index of END
+    keywords: dict[str, str]
+    names: tuple[str, ...]
+    long_names: list[str] | None
+    history: tuple[str, ...]
+    fields: dict[str, str]
+    gaps: Any
+
+
+def _header(path: Path, source: Source) -> _Header | str:
+    """The header of the ERD file in `source`, parsed once for all its channels (kept in
+    ``source.cache``); the start of its line 1 (a str) if that is no ERD file's, or the
+    `ProfileError` of a header that is wrong."""
+    head = source.cache.get("erd header")
+    if head is not None:
+        return head
+    lines, body = _head(source)
+    if lines is None:
+        lines = decode_text(path, source.data, "ERD").splitlines()
+    if not lines or not lines[0].strip().upper().startswith("ERDFILEV"):
+        return lines[0][:40] if lines else ""
+    nchan, nrows, layout, dx = _line2(path, lines, len(source))
+    end = _find_end(path, lines)
+    header = _keywords(lines[2:end])
+    names = _channel_field(header.get("SHORTNAM"), nchan) or [f"channel {i}" for i in range(nchan)]
+    long_names = _channel_field(header.get("LONGNAME"), nchan, width=None)
+    history, fields = _header_fields(lines[2:end])
+    head = _Header(lines, body, nchan, nrows, layout, dx, end, header, tuple(names), long_names,
+                   tuple(history), fields, _gaps(lines[2:end]))
+    source.cache["erd header"] = head
+    return head
+
+
+def _gaps(lines: list[str]):
+    """The filled spans a ``GAPS`` line of the header records, None without one."""
+    return next((parse_gaps(line[_KEY_WIDTH:]) for line in lines
+                 if line[:_KEY_WIDTH].strip().upper() == GAPS), None)
 
 
 # the header lines looked at for END before the careful path takes over, and the bytes
@@ -242,13 +285,10 @@ def fast_channel(source: Source, start: int, nrows: int, nchan: int, index: int)
 
 def channels(path: Path, source: Source) -> list[tuple[str, dict[str, Any]]]:
     """The channels of an ERD file: (``SHORTNAM`` name, ``{"channel": index}``), in order."""
-    lines = _head(source)[0] or decode_text(path, source.data, "ERD").splitlines()
-    if not lines or not lines[0].strip().upper().startswith("ERDFILEV"):
+    head = _header(path, source)
+    if isinstance(head, str):
         return [("", {})]  # `read` says what is wrong
-    nchan = _line2(path, lines, len(source))[0]
-    header = _keywords(lines[2 : _find_end(path, lines)])
-    names = _channel_field(header.get("SHORTNAM"), nchan) or [f"channel {i}" for i in range(nchan)]
-    return [(name, {"channel": i}) for i, name in enumerate(names)]
+    return [(name, {"channel": i}) for i, name in enumerate(head.names)]
 
 
 def _line2(path: Path, lines: list[str], size: int) -> tuple[int, int, int, float]:
