@@ -41,18 +41,24 @@ def read_all_channels(source, label, stem, format, units, dx, checks, stream):
     for key, (_, choice) in zip(keys, listed, strict=True):
         options = {"units": units, "channel": None, "v": None, **choice}
         try:
-            profile = read_profile(source, label, stem, fmt.name, options, dx, checks, stream)
+            profile = read_profile(source, label, stem, fmt.name, options, dx, checks, stream,
+                                   key=key or None)
         except ProfileError as exc:
             if not key:  # the file's one channel (or none): the error is the file's
                 raise
             raise ProfileError(f"channel {key!r}: {exc}", mentions=exc.mentions) from exc
-        key = key or str(profile.meta.get("channel", "elevation"))
-        profiles[key] = profile.derive(
-            step=f"channel {key!r} of {label.name}",
-            name=f"{stem}:{key}",
-            meta={"channel": key},
-        )
+        if not key:  # the file's one channel, named by what its reader found
+            key = str(profile.meta.get("channel", "elevation"))
+            profile = profile.derive(**_as_channel(key, label, stem))
+        profiles[key] = profile
     return _on_one_grid(profiles)
+
+
+def _as_channel(key: str, label, stem: str) -> dict[str, Any]:
+    """What makes a profile read channel `key` of a file (`Profile.derive`'s step, name and
+    meta): the one rule of `read_channels`' names."""
+    return {"step": f"channel {key!r} of {label.name}", "name": f"{stem}:{key}",
+            "meta": {"channel": key}}
 
 
 def fill_options(gaps: Any, max_gap: Any, missing: Any, implausible: Any) -> dict[str, Any]:
@@ -142,7 +148,10 @@ def naming(where: str) -> Iterator[None]:
         raise named from exc
 
 
-def read_profile(source, path, name, format, options, dx, checks, stream) -> Profile:
+def read_profile(source, path, name, format, options, dx, checks, stream, *,
+                 key: str | None = None) -> Profile:
+    """The profile `path` holds, as `read` makes it; with `key`, as channel `key` of it
+    (`read_channels`: named, stepped and marked as `_as_channel` says, made once)."""
     fmt = format_for_reading(path, source, format, suffix=not stream)
     for option in _OPTIONS:
         if options[option] is not None and option not in fmt.options:
@@ -163,4 +172,8 @@ def read_profile(source, path, name, format, options, dx, checks, stream) -> Pro
         history = [
             *earlier(raw.history), f"read {fmt.name} file {path.name}", *merge_notes(raw.notes)
         ]
-        return to_profile(raw, path=path, dx=dx, history=history, name=name, **checks)
+        if key is None:
+            return to_profile(raw, path=path, dx=dx, history=history, name=name, **checks)
+        channel = _as_channel(key, path, name)
+        return to_profile(raw, path=path, dx=dx, history=history, name=channel["name"],
+                          then=(channel["step"], channel["meta"]), **checks)
