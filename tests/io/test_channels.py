@@ -148,3 +148,37 @@ def test_channel_is_not_an_option_of_read_channels(tmp_path):
     path = rp.write(list(tracks()), tmp_path / "run.erd")
     with pytest.raises(TypeError):
         rp.read_channels(path, channel="LEFT")
+
+
+@pytest.mark.parametrize("suffix", [".erd", ".csv", ".crg"])
+def test_each_channel_is_the_profile_read_alone_named_as_a_channel(tmp_path, suffix):
+    # made in one go, each channel is what reading it alone and deriving it gives: the same
+    # samples, name, meta (its order too) and history
+    left, right = tracks()
+    right = right.derive(right.elevation + 1e-3, step="raised")
+    if suffix == ".csv":
+        path = tmp_path / "run.csv"
+        frame = left.to_frame().assign(RIGHT=right.elevation).rename(
+            columns={"elevation_m": "LEFT"})
+        path.write_text(frame.to_csv(index=False))
+        options = [{"channel": "LEFT"}, {"channel": "RIGHT"}]
+    elif suffix == ".crg":
+        path = rp.write([left, right], tmp_path / "run.crg", v=(0.75, -0.75))
+        options = [{"v": 0.75}, {"v": -0.75}]
+    else:
+        path = rp.write([left, right], tmp_path / "run.erd")
+        options = [{"channel": 0}, {"channel": 1}]
+    z = left.elevation.copy()
+    z[5] = -9999.0  # a dropout, filled: a step of to_profile's before the channel's step
+    channels = rp.read_channels(path, gaps="interpolate", missing=(-9999,))
+    assert len(channels) == 2
+    for (key, profile), option in zip(channels.items(), options, strict=True):
+        alone = rp.read(path, gaps="interpolate", missing=(-9999,), **option)
+        expected = alone.derive(step=f"channel {key!r} of {path.name}",
+                                name=f"run:{key}", meta={"channel": key})
+        assert profile.elevation.tobytes() == expected.elevation.tobytes()
+        assert (profile.name, profile.dx, profile.start) == (
+            expected.name, expected.dx, expected.start)
+        assert list(profile.meta.items()) == list(expected.meta.items())
+        assert [str(s) for s in profile.history] == [str(s) for s in expected.history][:-1] + [
+            f"channel {key!r} of {path.name}"]

@@ -347,3 +347,89 @@ def test_without_pread_the_file_is_read_by_seek_and_read(tmp_path, monkeypatch):
         np.testing.assert_array_equal(content.array(">f8", 2, values.size), values)
         assert content.pread(5, 1) == path.read_bytes()[1:6]
     np.testing.assert_array_equal(rp.read(csv).elevation, expected)
+
+
+# -- a small data block: read at once and parsed by one call ---------------------------------
+@pytest.mark.parametrize("defect", DEFECTS)
+@pytest.mark.parametrize("row", [0, 2, 39])
+@pytest.mark.parametrize("suffix", [".csv", ".erd", ".erd2"])
+def test_a_small_block_parsed_at_once_reads_as_in_chunks_and_as_the_careful_path(
+    tmp_path, monkeypatch, suffix, row, defect
+):
+    p = _profile()
+    if suffix == ".erd2":
+        suffix, channels = ".erd", [p, p.derive(p.elevation[::-1], step="reversed")]
+        options = {"channel": 1}
+    else:
+        channels, options = p, {}
+    path = rp.write(channels, tmp_path / f"road{suffix}")
+    data = path.read_bytes()
+    marker = {".csv": b"distance_m", ".erd": b"END"}[suffix]
+    first = next(i for i, line in enumerate(data.split(b"\n")) if line.startswith(marker)) + 1
+    path.write_bytes(_mutated(data, first, row, DEFECTS[defect]))
+    if defect in ("nan", "empty", "star", "spaced nan", "spaced blank"):
+        options["gaps"] = "interpolate"
+    chunked = []
+    parse_ranges = fastparse._parse_ranges
+    monkeypatch.setattr(fastparse, "_parse_ranges",
+                        lambda *a, **k: chunked.append(1) or parse_ranges(*a, **k))
+    at_once = outcome(path, **options)
+    assert not chunked  # 40 rows: one block, one call
+    monkeypatch.setattr(fastparse, "PARSE_ROWS", 3)  # more rows than a chunk: in chunks
+    assert outcome(path, **options) == at_once
+    assert chunked or defect != "as written"  # (a fault in the first rows ends it earlier)
+    careful(monkeypatch)
+    assert outcome(path, **options) == at_once
+
+
+BLOCKS = {
+    "floats": b"0.25 -1.5e-3\r\n1e2 -0.0\r\n3 4.000000000000001",
+    "integers": b"1 -0\n2 3\n9223372036854775807 -9223372036854775808",
+    "beyond int64": b"1 2\n18446744073709551615 99999999999999999999",
+    "booleans": b"True 1.5\nFalse 2.5",
+    "text": b"1.5 x\n2.5 y",
+    "nan": b"nan 1\nNA 2\n 3",
+    "inf": b"inf -inf\n1 2",
+    "short row": b"1 2 3\n4 5",
+    "one column": b"1\n2\n3",
+}
+
+
+@pytest.mark.parametrize("block", BLOCKS)
+def test_the_columns_of_the_engine_are_those_of_the_frame(monkeypatch, block):
+    # the columns taken from pandas' parser without its frame, against the frame's own
+    data = BLOCKS[block]
+
+    def columns():
+        try:
+            found = fastparse._columns(data, {"sep": " "})
+        except Exception as exc:  # noqa: BLE001 - the same error either way
+            return type(exc)
+        values = [fastparse._float_values(column) for column in found]
+        return [None if v is None else (v.tobytes(), v.dtype.str) for v in values]
+
+    from_engine = columns()
+    monkeypatch.setattr(fastparse, "_engine_columns", lambda reader: None)
+    assert columns() == from_engine
+
+
+def test_a_block_of_more_rows_than_a_chunk_is_parsed_in_chunks(tmp_path, monkeypatch):
+    # 8 rows, chunks of 3: the block is handed on to the chunks, and reads as the careful path
+    p = _profile(8)
+    path = rp.write([p, p.derive(-p.elevation, step="negated")], tmp_path / "road.erd")
+    monkeypatch.setattr(fastparse, "PARSE_ROWS", 3)
+    fast = rp.read_channels(path)
+    careful(monkeypatch)
+    for key, profile in rp.read_channels(path).items():
+        assert fast[key].elevation.tobytes() == profile.elevation.tobytes()
+        assert fast[key].history == profile.history
+
+
+def test_an_erd_header_is_parsed_once_for_all_its_channels(tmp_path, monkeypatch):
+    p = _profile()
+    path = rp.write([p, p, p], tmp_path / "road.erd")
+    heads = []
+    head = erd._head
+    monkeypatch.setattr(erd, "_head", lambda source: heads.append(1) or head(source))
+    assert len(rp.read_channels(path)) == 3
+    assert len(heads) == 1

@@ -191,8 +191,7 @@ def parse_rows(
 
 
 # a data block of at most this many bytes (and `PARSE_ROWS` lines) is read whole and parsed
-# by one call, with none of the chunks' machinery (a Window, a reader per chunk, a frame's
-# columns looked up by position): a tenth of the parsing time of a file of 8,000 rows
+# by one call, with none of the chunks' machinery (a Window, a reader per chunk, a frame)
 SMALL_BYTES = 1 << 22
 _LARGE = object()  # what `_parse_small` says of a block of more than `PARSE_ROWS` lines
 
@@ -206,8 +205,6 @@ def _parse_small(source, start, stop, options, *, forbidden, rows, width, keep, 
     `forbidden` and non-ASCII bytes refused before anything is parsed, as the Window would
     end the stream at them), the same columns (copies of the frame's, owned by the caller).
     """
-    import io
-
     import pandas as pd
 
     block = source.pread(stop - start, start)
@@ -217,26 +214,75 @@ def _parse_small(source, start, stop, options, *, forbidden, rows, width, keep, 
     lines = _line_ends(block) + 1 if rows is None else rows
     if lines < 1:
         return None
-    try:  # a row more than a chunk holds says that the block is no one chunk
-        frame = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False,
-                            engine="c", low_memory=False, nrows=PARSE_ROWS + 1, **options)
+    try:
+        parsed = _columns(block, options)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError, UnicodeDecodeError):
         return None
     del block
-    if len(frame) > PARSE_ROWS:
+    size = len(parsed[0]) if parsed else 0
+    if size > PARSE_ROWS:  # a row more than a chunk holds: the block is no one chunk
         return _LARGE
-    count = frame.shape[1]
+    count = len(parsed)
     chosen = list(range(count)) if keep is None else list(keep)
-    if (len(frame) != lines or (width is not None and count != width)
-            or any(j >= count for j in chosen)):
+    if size != lines or (width is not None and count != width) or any(j >= count for j in chosen):
         return None
-    values = [float_column(series) for _, series in frame.items()]
+    values = [_float_values(column) for column in parsed]
     if any(v is None for v in values):
         return None  # text among the numbers
     found = any(np.isnan(v).any() for v in values)
     if found and not nan:
         return None
     return [np.array(values[j], dtype=np.float64, copy=True) for j in chosen], found
+
+
+def _columns(block: bytes, options: Mapping[str, Any]) -> list:
+    """The columns pandas' C engine parses from the first ``PARSE_ROWS + 1`` rows of
+    `block`, in order: what ``read_csv`` puts in its frame (numpy arrays of the types it
+    infers; text as pandas' string arrays), taken from its engine where it gives them
+    (pandas' ``read`` of the C parser's wrapper: (index, column names, columns by name)),
+    without the frame, which costs a quarter of the parse of a file of 8,000 rows; else
+    those of the frame."""
+    import io
+
+    import pandas as pd
+
+    reader = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False, engine="c",
+                         low_memory=False, chunksize=PARSE_ROWS + 1, **options)
+    with reader:
+        columns = _engine_columns(reader)
+    if columns is not None:
+        return columns
+    frame = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False, engine="c",
+                        low_memory=False, nrows=PARSE_ROWS + 1, **options)
+    return [series for _, series in frame.items()]
+
+
+def _engine_columns(reader) -> list | None:
+    """The columns of the first ``PARSE_ROWS + 1`` rows from the C engine of a `read_csv`
+    reader of chunks, in order; None where its engine does not give them so."""
+    read = getattr(getattr(reader, "_engine", None), "read", None)
+    if read is None:
+        return None
+    try:
+        found = read(PARSE_ROWS + 1)
+    except StopIteration:  # no rows
+        return []
+    if not (isinstance(found, tuple) and len(found) == 3 and isinstance(found[2], dict)):
+        return None
+    names, by_name = list(found[1]), found[2]
+    if len(by_name) != len(names) or any(name not in by_name for name in names):
+        return None
+    return [by_name[name] for name in names]
+
+
+def _float_values(column) -> np.ndarray | None:
+    """`float_column` of a column of `_columns`: a numpy array of numbers (not booleans) as
+    float64, None for anything else."""
+    if not isinstance(column, np.ndarray):
+        return float_column(column)  # a Series of the frame, or pandas' text
+    if column.dtype.kind == "f" or column.dtype.kind in "iu":
+        return column.astype(np.float64, copy=False)
+    return None
 
 
 def _parse_ranges(source, start, stop, options, pool, parts, *, forbidden, rows, width, keep,
