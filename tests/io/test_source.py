@@ -240,6 +240,23 @@ def test_the_plausibility_check_block_by_block_decides_as_the_whole(z, dx, start
 
 
 @settings(max_examples=300, deadline=None)
+@given(z=ELEVATIONS, dx=st.sampled_from([0.25, 1.0, 30.0]),
+       start=st.floats(-1e4, 1e4) | st.sampled_from([-0.0, 0.0, 1e300]))
+def test_the_plausibility_check_knows_whether_every_elevation_is_finite(z, dx, start):
+    # the bounds of its blocks tell; the first distance of a declared grid is its first
+    assemble.BLOCK, saved = 3, assemble.BLOCK
+    try:
+        declared = assemble.DeclaredGrid(start, dx, z.size)
+        surely, finite = assemble._plausibility(declared, z)
+    finally:
+        assemble.BLOCK = saved
+    assert surely == assemble.surely_plausible(declared, z)
+    assert finite is None or finite == bool(np.isfinite(z).all())
+    first = start + dx * np.arange(z.size)[:1]
+    assert np.float64(declared.first()).tobytes() == first.tobytes()
+
+
+@settings(max_examples=300, deadline=None)
 @given(x=arrays(np.float64, st.integers(2, 30), elements=st.sampled_from(
     [0.0, 0.5, 1.0, 1.5, 2.0, np.nan, np.inf, 1e308, -1e308])))
 def test_the_distance_check_block_by_block_refuses_what_the_whole_refuses(x):

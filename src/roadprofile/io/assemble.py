@@ -121,10 +121,13 @@ def to_profile(
         check_distances(x, lines, path)
     factor = _elevation_factor(meta)
     z = _mark_missing(z, missing, factor, history)
-    if implausible == "error" and not surely_plausible(x, z):
-        x = x.whole() if isinstance(x, DeclaredGrid) else x
-        check_plausible(x, z, lines, path=path, factor=factor, unit=_elevation_unit(meta))
-    if not _all_finite(z):
+    finite = None  # whether every elevation is finite, if a check found out
+    if implausible == "error":
+        surely, finite = _plausibility(x, z)
+        if not surely:
+            x = x.whole() if isinstance(x, DeclaredGrid) else x
+            check_plausible(x, z, lines, path=path, factor=factor, unit=_elevation_unit(meta))
+    if not (finite if finite is not None else _all_finite(z)):
         x = x.whole() if isinstance(x, DeclaredGrid) else x
         x, z, lines, spans = _fill_gaps(
             x, z, lines, path=path, gaps=gaps, history=history, max_gap=max_gap
@@ -133,7 +136,8 @@ def to_profile(
             meta["gaps"] = tuple(sorted({*map(tuple, meta.get("gaps", ())), *spans}))
 
     if raw.distance is None:
-        step, start, off_grid = float(raw.dx), float(x[0]), 0.0
+        first = x.first() if isinstance(x, DeclaredGrid) else float(x[0])
+        step, start, off_grid = float(raw.dx), first, 0.0
     else:
         step, start, off_grid = _grid_of(x, lines, path=path, dx=target, hint=raw.dx_hint)
     # step is None only for irregular input with dx given (else _grid_of raised)
@@ -175,6 +179,10 @@ class DeclaredGrid:
 
     def whole(self) -> np.ndarray:
         return self.start + self.dx * np.arange(self.size)
+
+    def first(self) -> float:
+        """``float(self[0])``, with no array made: start + dx * 0.0 (-0.0 made 0.0 as there)."""
+        return float(self.start + self.dx * 0.0)
 
 
 def _blocks(x, z):
@@ -224,9 +232,17 @@ def surely_plausible(x, z) -> bool:
     the larger of that and ``SPIKE`` times the median step, whatever the median step; a
     jump within ``MAX_JUMP`` is, whatever the distance (which never decreases).
     """
+    return _plausibility(x, z)[0]
+
+
+def _plausibility(x, z) -> tuple[bool, bool | None]:
+    """(`surely_plausible`, whether every elevation is finite if that was found out on the
+    way, else None): the bounds that say the one say the other (a NaN or an infinity makes
+    a block's smallest or largest value one)."""
     low, high = np.inf, -np.inf
     last_x = last_z = None
     count = 0
+    finite = True
     with np.errstate(over="ignore", invalid="ignore"):
         for xs, zs in _blocks(x, z):
             # the ufuncs' reductions and differences as numpy's min, max and diff make them
@@ -234,8 +250,9 @@ def surely_plausible(x, z) -> bool:
             # a third of the time of the checks of a profile of 8,000 samples
             smallest, largest = _lowest(zs, initial=np.inf), _highest(zs, initial=-np.inf)
             if not (_finite(smallest) and _finite(largest)):  # a NaN or infinity
-                finite = np.isfinite(zs)
-                xs, zs = xs[finite], zs[finite]
+                finite = False
+                kept = np.isfinite(zs)
+                xs, zs = xs[kept], zs[kept]
                 if not zs.size:
                     continue
                 smallest, largest = zs.min(), zs.max()
@@ -246,17 +263,17 @@ def surely_plausible(x, z) -> bool:
                 if not jump <= MAX_JUMP and not jump <= MAX_JUMP + MAX_GRADE * (
                     xs[0] - last_x[-1]
                 ):
-                    return False
+                    return False, None
             jumps = np.subtract(zs[1:], zs[:-1])  # np.diff(zs)
             np.absolute(jumps, out=jumps)
             if jumps.size and not _highest(jumps) <= MAX_JUMP:  # then by the distances too
                 if not (jumps <= MAX_JUMP + MAX_GRADE * np.diff(xs)).all():
-                    return False
+                    return False, None
             last_x, last_z = xs, zs[-1]
         if count < 2:
-            return True
+            return True, finite
         # the median of two values is their mean: it cannot overflow below this
-        return bool(max(abs(low), abs(high)) < 1e307 and high - low <= MAX_ELEVATION)
+        return bool(max(abs(low), abs(high)) < 1e307 and high - low <= MAX_ELEVATION), finite
 
 
 class Where:
