@@ -145,14 +145,21 @@ def assumed_units(notes: list[str]) -> tuple[str, ...]:
     return tuple(what for what in QUANTITIES if f"{what} {_ASSUMED}" in notes)
 
 
+# a note of `resolve_unit` that ``units=`` overrode a declared unit (compiled once)
+_OVERRIDDEN_NOTE = re.compile(
+    re.escape(_OVERRIDDEN)
+    .replace(r"\{what\}", "(?P<what>\\w+)")
+    .replace(r"\{given\}", r"\S+")
+    .replace(r"\{declared\}", "(?P<declared>\\S+)")
+)
+
+
 def overridden_units(notes: list[str]) -> dict[str, str]:
     """{quantity: the unit the file declared} for each unit ``units=`` overrode, read
     from the notes of `resolve_unit`."""
-    pattern = re.escape(_OVERRIDDEN).replace(r"\{what\}", "(?P<what>\\w+)")
-    pattern = pattern.replace(r"\{given\}", r"\S+").replace(r"\{declared\}", "(?P<declared>\\S+)")
     found = {}
     for note in notes:
-        match = re.fullmatch(pattern, note)
+        match = _OVERRIDDEN_NOTE.fullmatch(note)
         if match:
             found[match["what"]] = match["declared"]
     return found
