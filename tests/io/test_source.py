@@ -450,3 +450,30 @@ def test_an_erd_header_is_parsed_once_for_all_its_channels(tmp_path, monkeypatch
     monkeypatch.setattr(erd, "_head", lambda source: heads.append(1) or head(source))
     assert len(rp.read_channels(path)) == 3
     assert len(heads) == 1
+
+
+NUMBER_TEXT = st.one_of(
+    st.integers(-(2**63), 2**64 - 1).map(str),
+    st.sampled_from(["-0", "+0", "0", "-0.0", "007", "+5", "-1e-400", "1e400", "9007199254740993",
+                     "nan", "NA", "", "1_0", "0x1A", "True", "2.5e-3", "-.5", "5."]),
+    st.floats(allow_nan=False, allow_infinity=False).map(repr),
+)
+
+
+@settings(max_examples=300, deadline=None)
+@given(rows=st.lists(st.tuples(NUMBER_TEXT, NUMBER_TEXT), min_size=1, max_size=12),
+       nan=st.booleans())
+def test_a_small_block_at_once_gives_the_columns_of_the_chunks(rows, nan):
+    # integers, negative zeros, booleans, NA markers, text: the same bits, or None alike
+    data = "\n".join(f"{a} {b}" for a, b in rows).encode()
+
+    def parsed():
+        with Source(Path("block"), data=data) as content:
+            found = fastparse.parse_rows(content, 0, len(data), {"sep": " "}, forbidden=(b"_",),
+                                         nan=nan)
+        return None if found is None else ([c.tobytes() for c in found[0]], found[1])
+
+    at_once = parsed()
+    with pytest.MonkeyPatch.context() as patches:
+        patches.setattr(fastparse, "SMALL_BYTES", -1)  # in chunks
+        assert parsed() == at_once

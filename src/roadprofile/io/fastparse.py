@@ -214,6 +214,8 @@ def _parse_small(source, start, stop, options, *, forbidden, rows, width, keep, 
     lines = _line_ends(block) + 1 if rows is None else rows
     if lines < 1:
         return None
+    if not nan:  # a NaN refuses the block: no NA markers looked for (5 % of the parse)
+        options = {"na_filter": False, **options}
     try:
         parsed = _columns(block, options)
     except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError, UnicodeDecodeError):
