@@ -1,5 +1,6 @@
 """The fast parser: tables of numbers parsed by pandas' C engine straight from the file's
-bytes, in chunks into columns made once, a large data block by several threads.
+bytes, in chunks into columns made once, a large data block by several threads, a small one
+(`SMALL_BYTES`, one chunk of rows) read whole and parsed by one call.
 """
 
 from __future__ import annotations
@@ -242,7 +243,7 @@ def _columns(block: bytes, options: Mapping[str, Any]) -> list:
     `block`, in order: what ``read_csv`` puts in its frame (numpy arrays of the types it
     infers; text as pandas' string arrays), taken from its engine where it gives them
     (pandas' ``read`` of the C parser's wrapper: (index, column names, columns by name)),
-    without the frame, which costs a quarter of the parse of a file of 8,000 rows; else
+    without the frame, which costs a fifth of the parse of a file of 8,000 rows; else
     those of the frame."""
     import io
 
@@ -282,7 +283,7 @@ def _float_values(column) -> np.ndarray | None:
     float64, None for anything else."""
     if not isinstance(column, np.ndarray):
         return float_column(column)  # a Series of the frame, or pandas' text
-    if column.dtype.kind == "f" or column.dtype.kind in "iu":
+    if column.dtype.kind in "fiu":
         return column.astype(np.float64, copy=False)
     return None
 
