@@ -5,6 +5,7 @@ checked or resampled onto, and every step recorded in the history.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -297,12 +298,12 @@ def _check_dx(dx: Any) -> float | None:
 def _check_declared_grid(dx: Any, start: Any, n: int, path: Path) -> None:
     """A grid a file declares: a normal positive spacing and finite distances throughout."""
     dx, start = float(dx), float(start)
-    if not (np.isfinite(dx) and dx >= _TINY):
+    if not (math.isfinite(dx) and dx >= _TINY):
         raise ProfileError(
             f"{path}: sample interval {dx!r} m; expected a finite positive spacing of at "
             f"least {_TINY:.3g} m"
         )
-    if not (np.isfinite(start) and np.isfinite(start + dx * (n - 1))):
+    if not (math.isfinite(start) and math.isfinite(start + dx * (n - 1))):
         raise ProfileError(
             f"{path}: the grid from {start!r} m every {dx!r} m for {n} samples leaves the "
             f"range of finite distances; expected distances in metres"
@@ -382,7 +383,7 @@ def _mark_missing(z, missing, factor, history):
 
 def check_missing(missing: Any) -> tuple[float, ...]:
     """``missing=`` as a tuple of finite numbers (one number alone is taken as a tuple of it)."""
-    if missing is None:
+    if missing is None or (isinstance(missing, tuple) and not missing):  # (the default)
         return ()
     values = [missing] if np.ndim(missing) == 0 else list(np.ravel(missing))
     try:

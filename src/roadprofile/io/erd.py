@@ -22,6 +22,7 @@ carry, is written on an ``XSTART`` line (other readers skip keywords they do not
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Iterator, Sequence
 from pathlib import Path
@@ -310,7 +311,7 @@ def _line2(path: Path, lines: list[str], size: int) -> tuple[int, int, int, floa
             f"{path}: line 2 {text[:80]!r}: expected the data layout (whole numbers of "
             f"channels, rows, -1 for text, ..., the sample interval in field 6)"
         ) from exc
-    if nchan < 1 or nrows < 1 or not np.isfinite(dx) or dx < _SMALLEST:
+    if nchan < 1 or nrows < 1 or not math.isfinite(dx) or dx < _SMALLEST:
         raise ProfileError(
             f"{path}: line 2 declares {nchan} channel(s), {nrows} row(s), interval {dx:g}; "
             f"expected positive numbers (an interval of at least {_SMALLEST:.3g})"
@@ -328,7 +329,7 @@ def _line2(path: Path, lines: list[str], size: int) -> tuple[int, int, int, floa
 def _whole(text: str) -> int:
     """A whole number written as ``12`` or ``12.0``; ValueError if it is not one."""
     value = number(text)
-    if not np.isfinite(value) or value != int(value):
+    if not math.isfinite(value) or value != int(value):
         raise ValueError(f"not a whole number: {text!r}")
     return int(value)
 
@@ -474,7 +475,7 @@ def _start(path: Path, value: str | None, notes: list[str]) -> float:
         start = number(value.split()[0])
     except ValueError:
         start = np.nan
-    if not np.isfinite(start):
+    if not math.isfinite(start):
         raise ProfileError(f"{path}: XSTART {value.strip()[:40]!r}: expected a finite distance")
     return start
 
