@@ -220,7 +220,7 @@ def _all_finite(values: np.ndarray) -> bool:
     return True
 
 
-_lowest, _highest, _finite = np.minimum.reduce, np.maximum.reduce, np.isfinite
+_lowest, _highest, _finite = np.minimum.reduce, np.maximum.reduce, math.isfinite
 
 
 def surely_plausible(x, z) -> bool:
