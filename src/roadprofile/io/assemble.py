@@ -5,6 +5,7 @@ checked or resampled onto, and every step recorded in the history.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -85,6 +86,7 @@ def to_profile(
     max_gap: float = MAX_GAP,
     missing: Sequence[float] = (),
     implausible: str = "error",
+    then: tuple[str, Mapping[str, Any]] | None = None,
 ) -> Profile:
     """Check and complete what a reader found and make the `Profile`.
 
@@ -94,7 +96,9 @@ def to_profile(
     which fills gaps up to `max_gap` [m] (``meta["gaps"]`` lists them); distances read
     from the file must lie on a regular grid unless `dx` asks for linear resampling.
     Every step taken is appended to `history`. The profile is named `name`, by default
-    the stem of `path`.
+    the stem of `path`. `then`, (a step, meta entries), is a step after the reading: the
+    profile is made as ``Profile.derive(step=..., meta=...)`` would make it from the one
+    read (the history's last step, the entries merged into the meta), in one go.
     """
     target = _check_dx(dx)
     z = np.asarray(raw.elevation, dtype=np.float64)
@@ -118,10 +122,13 @@ def to_profile(
         check_distances(x, lines, path)
     factor = _elevation_factor(meta)
     z = _mark_missing(z, missing, factor, history)
-    if implausible == "error" and not surely_plausible(x, z):
-        x = x.whole() if isinstance(x, DeclaredGrid) else x
-        check_plausible(x, z, lines, path=path, factor=factor, unit=_elevation_unit(meta))
-    if not _all_finite(z):
+    finite = None  # whether every elevation is finite, if a check found out
+    if implausible == "error":
+        surely, finite = _plausibility(x, z)
+        if not surely:
+            x = x.whole() if isinstance(x, DeclaredGrid) else x
+            check_plausible(x, z, lines, path=path, factor=factor, unit=_elevation_unit(meta))
+    if not (finite if finite is not None else _all_finite(z)):
         x = x.whole() if isinstance(x, DeclaredGrid) else x
         x, z, lines, spans = _fill_gaps(
             x, z, lines, path=path, gaps=gaps, history=history, max_gap=max_gap
@@ -130,7 +137,8 @@ def to_profile(
             meta["gaps"] = tuple(sorted({*map(tuple, meta.get("gaps", ())), *spans}))
 
     if raw.distance is None:
-        step, start, off_grid = float(raw.dx), float(x[0]), 0.0
+        first = x.first() if isinstance(x, DeclaredGrid) else float(x[0])
+        step, start, off_grid = float(raw.dx), first, 0.0
     else:
         step, start, off_grid = _grid_of(x, lines, path=path, dx=target, hint=raw.dx_hint)
     # step is None only for irregular input with dx given (else _grid_of raised)
@@ -146,6 +154,9 @@ def to_profile(
     name = path.stem if name is None else name
     # the elevations of the reader, if it says no one else holds them, or made here
     kept = raw.owned or z is not raw.elevation
+    if then is not None:
+        history.append(then[0])
+        meta.update(then[1])
     return Profile(Kept(z) if kept else z, step, start, name=name, meta=meta, history=history)
 
 
@@ -169,6 +180,10 @@ class DeclaredGrid:
 
     def whole(self) -> np.ndarray:
         return self.start + self.dx * np.arange(self.size)
+
+    def first(self) -> float:
+        """``float(self[0])``, with no array made: start + dx * 0.0 (-0.0 made 0.0 as there)."""
+        return float(self.start + self.dx * 0.0)
 
 
 def _blocks(x, z):
@@ -205,6 +220,9 @@ def _all_finite(values: np.ndarray) -> bool:
     return True
 
 
+_lowest, _highest, _finite = np.minimum.reduce, np.maximum.reduce, math.isfinite
+
+
 def surely_plausible(x, z) -> bool:
     """True if `check_plausible` surely passes, from bounds alone: block by block, with no
     median and no temporary of the profile's size. False: ask `check_plausible`.
@@ -215,15 +233,27 @@ def surely_plausible(x, z) -> bool:
     the larger of that and ``SPIKE`` times the median step, whatever the median step; a
     jump within ``MAX_JUMP`` is, whatever the distance (which never decreases).
     """
+    return _plausibility(x, z)[0]
+
+
+def _plausibility(x, z) -> tuple[bool, bool | None]:
+    """(`surely_plausible`, whether every elevation is finite if that was found out on the
+    way, else None): the bounds that say the one say the other (a NaN or an infinity makes
+    a block's smallest or largest value one)."""
     low, high = np.inf, -np.inf
     last_x = last_z = None
     count = 0
+    finite = True
     with np.errstate(over="ignore", invalid="ignore"):
         for xs, zs in _blocks(x, z):
-            smallest, largest = zs.min(initial=np.inf), zs.max(initial=-np.inf)
-            if not (np.isfinite(smallest) and np.isfinite(largest)):  # a NaN or infinity
-                finite = np.isfinite(zs)
-                xs, zs = xs[finite], zs[finite]
+            # the ufuncs' reductions and differences as numpy's min, max and diff make them
+            # (`_lowest` and the others): the same numbers, without their calls' overhead,
+            # a third of the time of the checks of a profile of 8,000 samples
+            smallest, largest = _lowest(zs, initial=np.inf), _highest(zs, initial=-np.inf)
+            if not (_finite(smallest) and _finite(largest)):  # a NaN or infinity
+                finite = False
+                kept = np.isfinite(zs)
+                xs, zs = xs[kept], zs[kept]
                 if not zs.size:
                     continue
                 smallest, largest = zs.min(), zs.max()
@@ -234,16 +264,17 @@ def surely_plausible(x, z) -> bool:
                 if not jump <= MAX_JUMP and not jump <= MAX_JUMP + MAX_GRADE * (
                     xs[0] - last_x[-1]
                 ):
-                    return False
-            jumps = np.abs(np.diff(zs))
-            if jumps.size and not jumps.max() <= MAX_JUMP:  # then by the distances too
+                    return False, None
+            jumps = np.subtract(zs[1:], zs[:-1])  # np.diff(zs)
+            np.absolute(jumps, out=jumps)
+            if jumps.size and not _highest(jumps) <= MAX_JUMP:  # then by the distances too
                 if not (jumps <= MAX_JUMP + MAX_GRADE * np.diff(xs)).all():
-                    return False
+                    return False, None
             last_x, last_z = xs, zs[-1]
         if count < 2:
-            return True
+            return True, finite
         # the median of two values is their mean: it cannot overflow below this
-        return bool(max(abs(low), abs(high)) < 1e307 and high - low <= MAX_ELEVATION)
+        return bool(max(abs(low), abs(high)) < 1e307 and high - low <= MAX_ELEVATION), finite
 
 
 class Where:
@@ -267,12 +298,12 @@ def _check_dx(dx: Any) -> float | None:
 def _check_declared_grid(dx: Any, start: Any, n: int, path: Path) -> None:
     """A grid a file declares: a normal positive spacing and finite distances throughout."""
     dx, start = float(dx), float(start)
-    if not (np.isfinite(dx) and dx >= _TINY):
+    if not (math.isfinite(dx) and dx >= _TINY):
         raise ProfileError(
             f"{path}: sample interval {dx!r} m; expected a finite positive spacing of at "
             f"least {_TINY:.3g} m"
         )
-    if not (np.isfinite(start) and np.isfinite(start + dx * (n - 1))):
+    if not (math.isfinite(start) and math.isfinite(start + dx * (n - 1))):
         raise ProfileError(
             f"{path}: the grid from {start!r} m every {dx!r} m for {n} samples leaves the "
             f"range of finite distances; expected distances in metres"
@@ -352,7 +383,7 @@ def _mark_missing(z, missing, factor, history):
 
 def check_missing(missing: Any) -> tuple[float, ...]:
     """``missing=`` as a tuple of finite numbers (one number alone is taken as a tuple of it)."""
-    if missing is None:
+    if missing is None or (isinstance(missing, tuple) and not missing):  # (the default)
         return ()
     values = [missing] if np.ndim(missing) == 0 else list(np.ravel(missing))
     try:

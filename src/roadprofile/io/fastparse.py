@@ -1,5 +1,6 @@
 """The fast parser: tables of numbers parsed by pandas' C engine straight from the file's
-bytes, in chunks into columns made once, a large data block by several threads.
+bytes, in chunks into columns made once, a large data block by several threads, a small one
+(`SMALL_BYTES`, one chunk of rows) read whole and parsed by one call.
 """
 
 from __future__ import annotations
@@ -180,9 +181,111 @@ def parse_rows(
     if int(pd.__version__.split(".")[0]) < 3:  # exact floats, the default from pandas 3 on
         options = {"float_precision": "round_trip", **options}
     threads = thread_count(stop - start)
+    if threads == 1 and stop - start <= SMALL_BYTES:
+        found = _parse_small(source, start, stop, options, forbidden=forbidden, rows=rows,
+                             width=width, keep=keep, nan=nan)
+        if found is not _LARGE:
+            return found
     with ThreadPoolExecutor(threads) if threads > 1 else contextlib.nullcontext() as pool:
         return _parse_ranges(source, start, stop, options, pool, threads, forbidden=forbidden,
                              rows=rows, width=width, keep=keep, nan=nan)
+
+
+# a data block of at most this many bytes (and `PARSE_ROWS` lines) is read whole and parsed
+# by one call, with none of the chunks' machinery (a Window, a reader per chunk, a frame)
+SMALL_BYTES = 1 << 22
+_LARGE = object()  # what `_parse_small` says of a block of more than `PARSE_ROWS` lines
+
+
+def _parse_small(source, start, stop, options, *, forbidden, rows, width, keep, nan):
+    """`parse_rows` of a block of at most `SMALL_BYTES`, read at once and parsed by one
+    ``read_csv`` call; `_LARGE` for one of more than `PARSE_ROWS` lines, whose chunks
+    `_parse_ranges` parses (each inferring its columns' types on its own, as it always did).
+
+    The same tables as the chunks give: one chunk of the same lines, the same checks (the
+    `forbidden` and non-ASCII bytes refused before anything is parsed, as the Window would
+    end the stream at them), the same columns (copies of the frame's, owned by the caller).
+    """
+    import pandas as pd
+
+    block = source.pread(stop - start, start)
+    if len(block) != stop - start or not block.isascii() or any(b in block for b in forbidden):
+        return None
+    # the rows the caller declares, else one a line end (LF), as `_line_ranges` counts them
+    lines = _line_ends(block) + 1 if rows is None else rows
+    if lines < 1:
+        return None
+    if not nan:  # a NaN refuses the block: no NA markers looked for (5 % of the parse)
+        options = {"na_filter": False, **options}
+    try:
+        parsed = _columns(block, options)
+    except (pd.errors.ParserError, pd.errors.EmptyDataError, ValueError, UnicodeDecodeError):
+        return None
+    del block
+    size = len(parsed[0]) if parsed else 0
+    if size > PARSE_ROWS:  # a row more than a chunk holds: the block is no one chunk
+        return _LARGE
+    count = len(parsed)
+    chosen = list(range(count)) if keep is None else list(keep)
+    if size != lines or (width is not None and count != width) or any(j >= count for j in chosen):
+        return None
+    values = [_float_values(column) for column in parsed]
+    if any(v is None for v in values):
+        return None  # text among the numbers
+    found = any(np.isnan(v).any() for v in values)
+    if found and not nan:
+        return None
+    return [np.array(values[j], dtype=np.float64, copy=True) for j in chosen], found
+
+
+def _columns(block: bytes, options: Mapping[str, Any]) -> list:
+    """The columns pandas' C engine parses from the first ``PARSE_ROWS + 1`` rows of
+    `block`, in order: what ``read_csv`` puts in its frame (numpy arrays of the types it
+    infers; text as pandas' string arrays), taken from its engine where it gives them
+    (pandas' ``read`` of the C parser's wrapper: (index, column names, columns by name)),
+    without the frame, which costs a fifth of the parse of a file of 8,000 rows; else
+    those of the frame."""
+    import io
+
+    import pandas as pd
+
+    reader = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False, engine="c",
+                         low_memory=False, chunksize=PARSE_ROWS + 1, **options)
+    with reader:
+        columns = _engine_columns(reader)
+    if columns is not None:
+        return columns
+    frame = pd.read_csv(io.BytesIO(block), header=None, skip_blank_lines=False, engine="c",
+                        low_memory=False, nrows=PARSE_ROWS + 1, **options)
+    return [series for _, series in frame.items()]
+
+
+def _engine_columns(reader) -> list | None:
+    """The columns of the first ``PARSE_ROWS + 1`` rows from the C engine of a `read_csv`
+    reader of chunks, in order; None where its engine does not give them so."""
+    read = getattr(getattr(reader, "_engine", None), "read", None)
+    if read is None:
+        return None
+    try:
+        found = read(PARSE_ROWS + 1)
+    except StopIteration:  # no rows
+        return []
+    if not (isinstance(found, tuple) and len(found) == 3 and isinstance(found[2], dict)):
+        return None
+    names, by_name = list(found[1]), found[2]
+    if len(by_name) != len(names) or any(name not in by_name for name in names):
+        return None
+    return [by_name[name] for name in names]
+
+
+def _float_values(column) -> np.ndarray | None:
+    """`float_column` of a column of `_columns`: a numpy array of numbers (not booleans) as
+    float64, None for anything else."""
+    if not isinstance(column, np.ndarray):
+        return float_column(column)  # a Series of the frame, or pandas' text
+    if column.dtype.kind in "fiu":
+        return column.astype(np.float64, copy=False)
+    return None
 
 
 def _parse_ranges(source, start, stop, options, pool, parts, *, forbidden, rows, width, keep,
