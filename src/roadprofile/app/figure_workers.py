@@ -53,21 +53,21 @@ _DEFAULT_WORKERS = 2
 _MAX_WORKERS = 16
 
 #: What a figure worker imports, by its fork server, while the command analyses: matplotlib
-#: on the Agg canvas, PNG encoding, the figure functions, and what their arguments (the
+#: on the Agg canvas, the figure functions and their PNG encoding, and what their arguments (the
 #: analysis, pickled) are made of. None of it imports scipy (0.6-1 s more).
 FIGURE_MODULES = (
     "numpy",
     "pandas",
     "matplotlib.figure",
     "matplotlib.backends.backend_agg",
-    "PIL.Image",
-    "PIL.PngImagePlugin",
     "roadprofile.plot",
     "vehicle.plot",
     "vehicle.sweep",
     "roadprofile.app.analysis",
     "roadprofile.app.report.figures",
     "roadprofile.app.report.minor_ticks",
+    "roadprofile.app.report.png",
+    "roadprofile.app.report.tick_layout",
     "roadprofile.app.report.warmup",  # last: one figure drawn, its caches kept for all
 )
 

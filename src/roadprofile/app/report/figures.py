@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 import base64
-import io
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
 from roadprofile import decimation
 from roadprofile.app.figure_workers import deferred
+from roadprofile.app.report import png, tick_layout
 from roadprofile.app.report.cells import detrend_text, feet, ride_table
 
 #: Resolution of the embedded PNG figures [dots per inch].
@@ -90,10 +90,12 @@ def _figure(
         made = _AHEAD.get((size, margins)) if ahead else None
         fig = made.pop() if made else _blank(size, margins)
         draw(fig)
-        _fit_tick_labels(fig)
+        with tick_layout.once(fig):  # a measurement: ticks laid out once (`tick_layout`)
+            _fit_tick_labels(fig)
         if margins.legends_beside:
             _legend_room(fig)
-        fig.canvas.draw()
+        with tick_layout.once(fig):  # and the drawing, in the margins fitted
+            fig.canvas.draw()
     data = base64.b64encode(_png(fig.canvas)).decode("ascii")
     return {"uri": f"data:image/png;base64,{data}", "alt": alt, "width": round(size[0] * DPI)}
 
@@ -170,18 +172,14 @@ def agg_canvas(fig):
 
 
 def _png(canvas) -> bytes:
-    """The drawn `canvas` as PNG: RGB, as the figure is opaque, at zlib level 3.
+    """The drawn `canvas` as PNG: its RGB pixels, as the figure is opaque, unfiltered at
+    zlib level 3 (`roadprofile.app.report.png`).
 
-    ``savefig``'s RGBA at level 6 is 5 % larger and takes 70 % longer to encode (0.16 s
-    against 0.09 s for the seven figures of the bundled report).
+    ``savefig``'s RGBA at level 6 is 5 % larger and takes 70 % longer to encode; Pillow's
+    RGB at level 3 (adaptive row filters) is about as large and takes 2-3 times longer
+    (0.10 s against 0.04 s for the seven figures of the bundled report).
     """
-    from PIL import Image
-
-    width, height = canvas.get_width_height()
-    image = Image.frombuffer("RGBA", (width, height), canvas.buffer_rgba(), "raw", "RGBA", 0, 1)
-    buffer = io.BytesIO()
-    image.convert("RGB").save(buffer, format="png", compress_level=3)
-    return buffer.getvalue()
+    return png.encode_rgb(canvas.buffer_rgba())
 
 
 def _title(ax, text: str, **kwargs: Any) -> None:

@@ -14,13 +14,12 @@ nothing to offer a caller.
 
 from __future__ import annotations
 
-import io
-
 import numpy as np
 from matplotlib.figure import Figure
 
 from roadprofile.app.report.figures import DPI, agg_canvas, make_ahead, report_style
 from roadprofile.app.report.minor_ticks import draw_at_once
+from roadprofile.app.report.png import encode_rgb
 
 __all__: list[str] = []
 
@@ -47,7 +46,7 @@ def _warm() -> None:
         for axis in (log.xaxis, log.yaxis, top.xaxis):  # as the PSD's (and at less cost)
             draw_at_once(axis)
         canvas.draw()
-        canvas.print_png(io.BytesIO())
+        encode_rgb(canvas.buffer_rgba())
         renderer = canvas.get_renderer()
         font = log.yaxis.get_major_ticks()[0].label1.get_fontproperties()
         formatter = log.yaxis.get_major_formatter()
