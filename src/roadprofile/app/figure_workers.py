@@ -53,11 +53,13 @@ _DEFAULT_WORKERS = 2
 _MAX_WORKERS = 16
 
 #: What a figure worker imports, by its fork server, while the command analyses: matplotlib
-#: on the Agg canvas, the figure functions and their PNG encoding, and what their arguments (the
-#: analysis, pickled) are made of. None of it imports scipy (0.6-1 s more).
+#: on the Agg canvas (without what a figure never uses: `roadprofile.app.report.
+#: lean_matplotlib`), the figure functions and their PNG encoding, and what their arguments
+#: (the analysis, pickled) are made of. None of it imports scipy (0.6-1 s more).
 FIGURE_MODULES = (
     "numpy",
     "pandas",
+    "roadprofile.app.report.lean_matplotlib",  # before anything else of matplotlib
     "matplotlib.figure",
     "matplotlib.backends.backend_agg",
     "roadprofile.plot",
