@@ -127,18 +127,26 @@ def _panels(fig, rows: int = 1) -> list:
 
 # figures made ahead with their axes (`make_ahead`), by (size, margins)
 _AHEAD: dict[tuple, list] = {}
+# the major ticks made ahead on each axis of those: what the bundled report's axes show
+# (5 to 10, with those beyond the limits); matplotlib makes any more it needs
+_TICKS_AHEAD = 10
 
 
 def make_ahead() -> None:
-    """Make one blank figure of each layout of the report, with its axes, for `_figure` to
-    take: 0.1 s of the seven figures' 1 s (matplotlib's axes, spines, axis and text
-    objects). The figure workers' fork server calls it while the command analyses
-    (`roadprofile.app.report.warmup`): each worker starts with them."""
+    """Make one blank figure of each layout of the report, with its axes and their major
+    ticks (`_TICKS_AHEAD` an axis), for `_figure` to take: 0.1 s of the seven figures' 1 s
+    for the axes (matplotlib's axes, spines, axis and text objects), 0.17 s more for the
+    ticks (five artists each, their styles copied from the first). The figure workers'
+    fork server calls it while the command analyses (`roadprofile.app.report.warmup`):
+    each worker starts with them. A tick made ahead is styled by what the figure sets
+    later (``ax.grid``, ``tick_params``) as one made then: the pixels are the same."""
     layouts = [*_LAYOUTS.values(), _ride_layout(len(_RIDE_PANELS))]
     with report_style():
         for size, margins in layouts:
             fig = _blank(size, margins)
-            _panels(fig, margins.rows)
+            for ax in _panels(fig, margins.rows):
+                for axis in (ax.xaxis, ax.yaxis):
+                    axis.get_major_ticks(_TICKS_AHEAD)
             _AHEAD.setdefault((size, margins), []).append(fig)
 
 
