@@ -104,6 +104,23 @@ print(sorted({{m.split(".")[0] for m in sys.modules}} & {{"scipy", "statsmodels"
     assert done.stdout.strip() == "[]"
 
 
+def test_the_fork_server_starts_before_numpy_is_imported():
+    # the command imports this module and starts the fork server first: nothing heavy
+    # before it; a bad ROADPROFILE_FIGURE_WORKERS is left to the command (no server, no error)
+    code = f"""
+import sys
+sys.path.insert(0, {str(SRC)!r})
+from roadprofile.app import figure_workers
+figure_workers.start_for(["report"])
+print(sorted({{m.split(".")[0] for m in sys.modules}} & {{"numpy", "pandas", "matplotlib"}}))
+print(bool(figure_workers._POOL))
+"""
+    env = dict(os.environ, PYTHONPATH=str(SRC), ROADPROFILE_FIGURE_WORKERS="many")
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split("\n")[:2] == ["[]", "False"]
+
+
 def _alive(processes):
     return [p for p in processes if p.is_running() and p.status() != psutil.STATUS_ZOMBIE]
 

@@ -35,7 +35,6 @@ from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from roadprofile import workers
-from roadprofile.profile import ProfileError
 
 __all__ = [
     "FIGURE_MODULES",
@@ -83,19 +82,28 @@ _POOL: dict = {}  # "pool": the workers' executor, "ready": set once it is (or f
 
 def wanted() -> int:
     """The number of figure workers ``ROADPROFILE_FIGURE_WORKERS`` asks for (default 2)."""
+    count = _asked()
+    if count is None:
+        from roadprofile.profile import ProfileError  # numpy: not before the fork server
+
+        text = os.environ.get(WORKERS_VARIABLE, "").strip()
+        raise ProfileError(
+            f"{WORKERS_VARIABLE}={text!r}: expected a whole number of figure workers from 0 "
+            f"(draw in the command's process) to {_MAX_WORKERS}"
+        )
+    return count
+
+
+def _asked() -> int | None:
+    """`wanted`, or None where ``ROADPROFILE_FIGURE_WORKERS`` is no such number."""
     text = os.environ.get(WORKERS_VARIABLE, "").strip()
     if not text:
         return _DEFAULT_WORKERS
     try:
         count = int(text)
     except ValueError:
-        count = -1
-    if not 0 <= count <= _MAX_WORKERS:
-        raise ProfileError(
-            f"{WORKERS_VARIABLE}={text!r}: expected a whole number of figure workers from 0 "
-            f"(draw in the command's process) to {_MAX_WORKERS}"
-        )
-    return count
+        return None
+    return count if 0 <= count <= _MAX_WORKERS else None
 
 
 def start() -> None:
@@ -118,15 +126,16 @@ def start_for(argv: Sequence[str]) -> None:
     """`start` for a command line that writes a report (``report ...``, ``analyze ...
     --report FILE``), called by the ``roadprofile`` command before the command line is
     imported and parsed (`roadprofile.command`), so that the fork server's imports start at
-    once; a bad ``ROADPROFILE_FIGURE_WORKERS`` is left to the command to tell. Nothing for
-    ``--help``, or any other command."""
+    once (this module imports nothing heavy, not even numpy: the fork server starts about
+    0.2 s sooner than after it); a bad ``ROADPROFILE_FIGURE_WORKERS`` is left to the
+    command to tell. Nothing for ``--help``, or any other command."""
     argv = list(argv)
     command, options = argv[:1], argv[1:]
     if any(a in ("-h", "--help") for a in options):
         return
     report_option = any(a == "--report" or a.startswith("--report=") for a in options)
     if command == ["report"] or (command == ["analyze"] and report_option):
-        with contextlib.suppress(ProfileError):
+        if _asked() is not None:  # else the command tells
             start()
 
 
