@@ -3,10 +3,11 @@
 A report's figures are mostly flat colour on white, which deflate compresses well with
 no row filter at all: the PNG is about the size Pillow's adaptive filtering gives (from
 6 % smaller to 9 % larger on the bundled report's figures, the page 0.3 % smaller) in a
-third to a half of the time (9 ms against 28 ms for the PSD; issue 19). The format is that of ISO/IEC 15948:2004 (PNG,
-2nd ed.): the signature, an ``IHDR`` chunk (8-bit truecolour, no interlace), one
-``IDAT`` chunk (each scanline prefixed by its filter type, 0: none, and the whole
-deflated as one zlib stream) and ``IEND``; each chunk's CRC-32 covers its type and data.
+third to a half of the time (9 ms against 28 ms for the PSD; issue 19). The format is
+that of ISO/IEC 15948:2004 (PNG, 2nd ed.): the signature, an ``IHDR`` chunk (8-bit
+truecolour, no interlace), one ``IDAT`` chunk (each scanline prefixed by its filter type,
+0: none, and the whole deflated as one zlib stream) and ``IEND``; each chunk's CRC-32
+covers its type and data.
 """
 
 from __future__ import annotations
