@@ -104,6 +104,25 @@ print(sorted({{m.split(".")[0] for m in sys.modules}} & {{"scipy", "statsmodels"
     assert done.stdout.strip() == "[]"
 
 
+def test_the_fork_server_leaves_its_objects_out_of_the_workers_collections():
+    # its preload ends by freezing what it made (gc.freeze): a worker's cyclic collections
+    # do not traverse the modules, caches and figures it inherits
+    code = f"""
+import gc, importlib, sys
+sys.path.insert(0, {str(SRC)!r})
+from roadprofile.app.figure_workers import FIGURE_MODULES
+for name in ("roadprofile.lifeline", *FIGURE_MODULES):
+    importlib.import_module(name)
+print(gc.get_freeze_count(), len(gc.get_objects()))
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=str(SRC)))
+    assert done.returncode == 0, done.stderr
+    frozen, tracked = map(int, done.stdout.split())
+    assert frozen > 100_000
+    assert tracked < frozen / 100
+
+
 def test_the_fork_server_starts_before_numpy_is_imported():
     # the command imports this module and starts the fork server first: nothing heavy
     # before it; a bad ROADPROFILE_FIGURE_WORKERS is left to the command (no server, no error)

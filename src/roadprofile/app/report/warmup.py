@@ -14,6 +14,8 @@ nothing to offer a caller.
 
 from __future__ import annotations
 
+import gc
+
 import numpy as np
 from matplotlib.figure import Figure
 
@@ -57,3 +59,7 @@ def _warm() -> None:
 
 _warm()
 make_ahead()
+# all of it (the modules, the caches, the figures made ahead) out of the cyclic garbage
+# collector's reach: a worker's collections traverse only what it makes itself, not this
+# process's 0.9 M objects each time (a full one: 0.05-0.1 s in a figure of 0.1 s)
+gc.freeze()
