@@ -61,5 +61,5 @@ _warm()
 make_ahead()
 # all of it (the modules, the caches, the figures made ahead) out of the cyclic garbage
 # collector's reach: a worker's collections traverse only what it makes itself, not this
-# process's 0.9 M objects each time (a full one: 0.05-0.1 s in a figure of 0.1 s)
+# process's 140,000 objects each time (a full one: 0.05-0.1 s in a figure of 0.1 s)
 gc.freeze()
