@@ -14,13 +14,14 @@ nothing to offer a caller.
 
 from __future__ import annotations
 
-import io
+import gc
 
 import numpy as np
 from matplotlib.figure import Figure
 
 from roadprofile.app.report.figures import DPI, agg_canvas, make_ahead, report_style
 from roadprofile.app.report.minor_ticks import draw_at_once
+from roadprofile.app.report.png import encode_rgb
 
 __all__: list[str] = []
 
@@ -47,7 +48,7 @@ def _warm() -> None:
         for axis in (log.xaxis, log.yaxis, top.xaxis):  # as the PSD's (and at less cost)
             draw_at_once(axis)
         canvas.draw()
-        canvas.print_png(io.BytesIO())
+        encode_rgb(canvas.buffer_rgba())
         renderer = canvas.get_renderer()
         font = log.yaxis.get_major_ticks()[0].label1.get_fontproperties()
         formatter = log.yaxis.get_major_formatter()
@@ -58,3 +59,7 @@ def _warm() -> None:
 
 _warm()
 make_ahead()
+# all of it (the modules, the caches, the figures made ahead) out of the cyclic garbage
+# collector's reach: a worker's collections traverse only what it makes itself, not this
+# process's 140,000 objects each time (a full one: 0.05-0.1 s in a figure of 0.1 s)
+gc.freeze()
