@@ -22,6 +22,7 @@ from collections.abc import Sequence
 from roadprofile.lifeline import PARENT_VARIABLE
 
 __all__ = [
+    "ONE_BLAS_THREAD",
     "PARENT_POLL_S",
     "START_METHOD",
     "context",
@@ -33,6 +34,14 @@ __all__ = [
 #: How the workers start where the platform has it (not on Windows): forked by a fork
 #: server.
 START_METHOD = "forkserver"
+
+#: The environment a fork server starts with, where this process's has none of these: one
+#: thread for the BLAS numpy and scipy call (OpenBLAS, or MKL and OpenMP builds). The pool's
+#: processes are the parallelism, one per core; BLAS threads beside them contend for the
+#: same cores, and for the small products of a survey's file they cost more to wake than
+#: they save (the ISO 8608 fit's spectral windows, a 65 x 2 by 2 x 6,145 complex product:
+#: 12 ms with OpenBLAS's two threads, 1-2 ms with one, on a 2-core machine).
+ONE_BLAS_THREAD = {"OPENBLAS_NUM_THREADS": "1", "MKL_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"}
 
 #: How often [s] a worker's watchdog looks whether the process that started it is alive.
 PARENT_POLL_S = 0.5
@@ -57,20 +66,25 @@ def start_early(modules: Sequence[str]) -> None:
     process does its own; nothing if it runs already or the platform has none.
 
     Started from the main thread, the fork server is told this process's id
-    (`roadprofile.lifeline`), so that it dies with it even while it imports.
+    (`roadprofile.lifeline`), so that it dies with it even while it imports. It and its
+    workers run one BLAS thread each (`ONE_BLAS_THREAD`) unless this process's environment
+    says otherwise; this process's own is left as it was.
     """
     if context(modules).get_start_method() != START_METHOD:
         return
     from multiprocessing import forkserver
 
+    added = {key: value for key, value in ONE_BLAS_THREAD.items() if key not in os.environ}
     if threading.current_thread() is threading.main_thread():
         # the kernel's signal comes when the starting thread ends: only the main thread's
         # end is the process's
-        os.environ[PARENT_VARIABLE] = str(os.getpid())
+        added[PARENT_VARIABLE] = str(os.getpid())
+    os.environ.update(added)  # the fork server's environment: it is spawned with this one
     try:
         forkserver.ensure_running()
     finally:
-        os.environ.pop(PARENT_VARIABLE, None)
+        for key in added:
+            os.environ.pop(key, None)
 
 
 def watch_parent(main_pid: int) -> None:

@@ -81,3 +81,16 @@ def test_leaves_the_axes_as_they_were():
     fig.axes[0].set_xlim(0.0, 1000.0)
     fig.canvas.draw()
     assert fig.axes[0].xaxis.get_majorticklocs().max() >= 1000.0
+
+
+def test_a_matplotlib_without_the_private_methods_is_left_as_it_is(monkeypatch):
+    # the methods shadowed are matplotlib's private ones: a version without them must
+    # draw as ever, nothing patched (here one is taken away, only within the block)
+    fig = _figure()
+    monkeypatch.setattr(Axis, "_get_ticklabel_bboxes", None)
+    with tick_layout.once(fig):
+        patched = [
+            axis for ax in fig.axes for axis in (ax.xaxis, ax.yaxis)
+            if "_update_ticks" in vars(axis) or "_get_ticklabel_bboxes" in vars(axis)
+        ]
+    assert patched == []

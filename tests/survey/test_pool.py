@@ -123,3 +123,50 @@ def test_the_workers_start_before_the_command_imports_anything_heavy():
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+#: run in a fresh interpreter (its own fork server): a worker's BLAS settings and OpenBLAS's
+#: threads (numpy's wheels' BLAS), and this process's environment after the pool started
+BLAS_THREADS = """
+import json, os
+from roadprofile.survey.pool import new_pool
+
+KEYS = ("OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS", "OMP_NUM_THREADS")
+# evaluated in the worker (a builtin call: nothing of this script is pickled); numpy is
+# preloaded there, so its BLAS started with the fork server's environment
+IN_WORKER = (
+    "(__import__('numpy'), {k: __import__('os').environ.get(k) for k in %r}, "
+    "int([l.split()[1] for l in open('/proc/self/status') if l.startswith('Threads')][0]))"
+    "[1:]" % (KEYS,)
+)
+with new_pool(1) as pool:
+    env, count = pool.submit(eval, IN_WORKER).result()
+mine = {key: os.environ.get(key) for key in KEYS}
+print(json.dumps([env, count, mine]))
+"""
+
+
+@pytest.mark.skipif(not os.path.exists("/proc/self/status"), reason="needs Linux's /proc")
+@pytest.mark.parametrize("given", [None, "2"])
+def test_the_workers_run_one_blas_thread_unless_the_user_says_otherwise(given):
+    # the pool's processes are the parallelism: a BLAS thread pool beside them contends for
+    # the same cores (roadprofile.workers.ONE_BLAS_THREAD); the command's own environment
+    # is left as it was, and a setting of the user's is kept
+    import json
+    import subprocess
+    import sys
+
+    env = {k: v for k, v in os.environ.items() if not k.endswith("_NUM_THREADS")}
+    if given is not None:
+        env["OPENBLAS_NUM_THREADS"] = given
+    done = subprocess.run(
+        [sys.executable, "-c", BLAS_THREADS], capture_output=True, text=True, env=env
+    )
+    assert done.returncode == 0, done.stderr
+    workers_env, count, mine = json.loads(done.stdout.splitlines()[-1])
+    expected = "1" if given is None else given
+    assert workers_env["OPENBLAS_NUM_THREADS"] == expected
+    assert workers_env["MKL_NUM_THREADS"] == workers_env["OMP_NUM_THREADS"] == "1"
+    assert mine == dict.fromkeys(workers_env, None) | {"OPENBLAS_NUM_THREADS": given}
+    if given is None:  # the worker's threads: its own, the watchdog's, no BLAS pool
+        assert count <= 2

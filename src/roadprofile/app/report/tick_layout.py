@@ -18,6 +18,10 @@ from collections.abc import Iterator
 
 __all__ = ["once"]
 
+# the Axis methods shadowed (matplotlib's own, private: where a version has not both, the
+# axis is left to lay its ticks out as often as it does)
+_METHODS = ("_update_ticks", "_get_ticklabel_bboxes")
+
 
 def _axes_of(fig) -> list:
     """The x and y axes of `fig`'s axes (not their child axes, whose limits their own
@@ -33,6 +37,8 @@ def once(fig) -> Iterator[None]:
     for axis in _axes_of(fig):
         if "_update_ticks" in vars(axis) or "_get_ticklabel_bboxes" in vars(axis):
             continue  # within a block already
+        if not all(callable(getattr(axis, name, None)) for name in _METHODS):
+            continue  # a matplotlib without these (private) methods: drawn as it is
         _keep_first(axis)
         patched.append(axis)
     try:
