@@ -186,6 +186,21 @@ def test_header_names_the_source_files_and_the_version(bundled):
     assert f"roadprofile {rp.__version__}" in bundled[2]
 
 
+def test_the_versions_line_names_the_installed_libraries(bundled):
+    # matplotlib's is the drawing process's (`figures.matplotlib_version`): the installed one
+    from importlib.metadata import version
+
+    import numpy
+    import pandas
+    import scipy
+
+    expected = (
+        f"NumPy {numpy.__version__}, SciPy {scipy.__version__}, pandas {pandas.__version__}, "
+        f"matplotlib {version('matplotlib')}."
+    )
+    assert expected in bundled[2]
+
+
 # -- the page is made from templates ------------------------------------------------------
 def test_the_markup_lives_in_the_templates_not_in_python():
     templates = resources.files("roadprofile.app").joinpath("templates")

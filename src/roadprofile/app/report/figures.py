@@ -400,3 +400,13 @@ def continuous_figure(analysis, continuous, limit: float, stretches) -> dict:
 
     size, margins = _LAYOUTS["continuous"]
     return _figure(draw, size, "continuous IRI along the road with the threshold line", margins)
+
+
+@deferred
+def matplotlib_version() -> dict:
+    """``{"version": ...}``: the matplotlib the figures are drawn with, as the process that
+    draws them has it imported. Deferred like a figure, so that the command's own process
+    need not read matplotlib's metadata (70 ms, beside the figure workers) to say it."""
+    import matplotlib
+
+    return {"version": matplotlib.__version__}

@@ -187,7 +187,7 @@ def methods_section(analysis) -> dict:
         "ride": ride,
         "smoothness": smoothness_methods(analysis),
         "paths": analysis.pair is not None,
-        "versions": versions(),
+        "versions": Versions(figures.matplotlib_version()),
     }
 
 
@@ -198,17 +198,23 @@ def car_caption(analysis) -> str:
     return f"Table 1 of the source paper, except {', '.join(analysis.car_changed)} (as given)."
 
 
-def versions() -> str:
-    from importlib.metadata import version
+class Versions:
+    """The page's line of versions: Python's, the libraries this process has imported, and
+    matplotlib's as `figures.matplotlib_version` gives it (a dict filled in where the
+    figures are drawn, when their block ends: read when the page is rendered)."""
 
-    import numpy
-    import pandas
-    import scipy
+    def __init__(self, matplotlib: dict) -> None:
+        self.matplotlib = matplotlib
 
-    import roadprofile
+    def __str__(self) -> str:
+        import numpy
+        import pandas
+        import scipy
 
-    return (
-        f"roadprofile {roadprofile.__version__}, Python {platform.python_version()}, "
-        f"NumPy {numpy.__version__}, SciPy {scipy.__version__}, pandas {pandas.__version__}, "
-        f"matplotlib {version('matplotlib')}."  # its metadata: the figure workers import it
-    )
+        import roadprofile
+
+        return (
+            f"roadprofile {roadprofile.__version__}, Python {platform.python_version()}, "
+            f"NumPy {numpy.__version__}, SciPy {scipy.__version__}, "
+            f"pandas {pandas.__version__}, matplotlib {self.matplotlib['version']}."
+        )
