@@ -146,11 +146,10 @@ def _mutated(data: bytes, first: int, row: int, defect) -> bytes:
     return b"\n".join(lines)
 
 
-@pytest.mark.parametrize("defect", DEFECTS)
-@pytest.mark.parametrize("row", [0, 2, 3, 38, 39])
-@pytest.mark.parametrize("suffix", [".csv", ".erd", ".erd2", ".crg"])
-def test_the_fast_path_in_chunks_reads_as_the_careful_path(tmp_path, monkeypatch, tiny, suffix,
-                                                            row, defect):
+def _defective_file(tmp_path, suffix: str, row: int, defect: str):
+    """A profile written as `suffix` (".erd2": an ERD file of two channels, the second
+    read) with data row `row` spoilt by `defect`: (its path, the read options), gaps
+    interpolated where the defect is a missing value."""
     p = _profile()
     if suffix == ".erd2":  # two channels, the second read
         suffix, channels = ".erd", [p, p.derive(p.elevation[::-1], step="reversed")]
@@ -164,6 +163,15 @@ def test_the_fast_path_in_chunks_reads_as_the_careful_path(tmp_path, monkeypatch
     path.write_bytes(_mutated(data, first, row, DEFECTS[defect]))
     if defect in ("nan", "empty", "star", "spaced nan", "spaced blank"):
         options["gaps"] = "interpolate"
+    return path, options
+
+
+@pytest.mark.parametrize("defect", DEFECTS)
+@pytest.mark.parametrize("row", [0, 2, 3, 38, 39])
+@pytest.mark.parametrize("suffix", [".csv", ".erd", ".erd2", ".crg"])
+def test_the_fast_path_in_chunks_reads_as_the_careful_path(tmp_path, monkeypatch, tiny, suffix,
+                                                            row, defect):
+    path, options = _defective_file(tmp_path, suffix, row, defect)
     fast = outcome(path, **options)
     careful(monkeypatch)
     assert outcome(path, **options) == fast
@@ -373,19 +381,7 @@ def test_without_pread_the_file_is_read_by_seek_and_read(tmp_path, monkeypatch):
 def test_a_small_block_parsed_at_once_reads_as_in_chunks_and_as_the_careful_path(
     tmp_path, monkeypatch, suffix, row, defect
 ):
-    p = _profile()
-    if suffix == ".erd2":
-        suffix, channels = ".erd", [p, p.derive(p.elevation[::-1], step="reversed")]
-        options = {"channel": 1}
-    else:
-        channels, options = p, {}
-    path = rp.write(channels, tmp_path / f"road{suffix}")
-    data = path.read_bytes()
-    marker = {".csv": b"distance_m", ".erd": b"END"}[suffix]
-    first = next(i for i, line in enumerate(data.split(b"\n")) if line.startswith(marker)) + 1
-    path.write_bytes(_mutated(data, first, row, DEFECTS[defect]))
-    if defect in ("nan", "empty", "star", "spaced nan", "spaced blank"):
-        options["gaps"] = "interpolate"
+    path, options = _defective_file(tmp_path, suffix, row, defect)
     chunked = []
     parse_ranges = fastparse._parse_ranges
     monkeypatch.setattr(fastparse, "_parse_ranges",

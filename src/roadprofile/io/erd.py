@@ -99,7 +99,8 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
     head = _header(path, source)
     if isinstance(head, str):
         raise ProfileError(f"{path}: line 1 is {head!r}; expected an ERD file starting {MAGIC}")
-    lines, body, nchan, nrows, layout, dx, end, header = head[:8]
+    lines, body, end, header = head.lines, head.body, head.end, head.keywords
+    nchan, nrows, layout, dx = head.nchan, head.nrows, head.layout, head.dx
     names = list(head.names)
     index = _pick_channel(path, channel, names, head.long_names)
     elevation = None if body is None else fast_channel(source, body, nrows, nchan, index)
@@ -121,6 +122,8 @@ def read(path: Path, source: Source, *, units: Any = None, channel: Any = None) 
                 f"values) but {values.size} follow END; expected the count line 2 declares"
             )
         elevation = values.reshape(nrows, nchan)[:, index]
+    # the careful path's lines are the whole file's, decoded as one: its header's fields
+    # are read from them (a header decoded alone may be decoded otherwise)
     history, fields = (list(head.history), dict(head.fields)) if fast else _header_fields(
         lines[2:end]
     )

@@ -238,8 +238,9 @@ def gamma_log_level(
     gamma variance and the log link, ``1 / (g'(mu)^2 V(mu)) = 1``), so the covariance over
     the scale is ``1 / sum_i v_i``, and the dispersion is Pearson's chi-square over
     ``n - 1``, as in `gamma_log_irls`. The level agrees with the IRLS (and statsmodels) to
-    rounding (tests/iso8608/test_fast_fit.py), in a tenth of its time: the survey fits four
-    class windows a file.
+    rounding (tests/iso8608/test_fast_fit.py), in a third of its time (65 against 200 us on
+    a window's 21 band means, ``benchmarks/bench_fit.py``): the survey fits four class
+    windows a file.
 
     Parameters
     ----------

@@ -117,8 +117,8 @@ class Block:
 
     A float64 array per number column (NaN where empty) and a list per text column (None
     where empty), each `count` long. Dicts, one per row, cost the survey's process about
-    half a millisecond a file to make, write as a part and put into the table; columns a
-    tenth of that.
+    half a millisecond a file to make, write as a part and put into the table (537 us);
+    columns about half that (283 us, most of it the part's file).
     """
 
     __slots__ = ("count", "columns")
@@ -305,7 +305,8 @@ def read_part(path: Path) -> Block | None:
     if any(v is not None and type(v) is not str for values in text.values() for v in values):
         return None  # text cells are text or empty
     floats = {column: numbers[:, j].astype(np.float64) for j, column in enumerate(_PART_NUMBERS)}
-    return Block(count, {column: (text | floats)[column] for column in COLUMNS})
+    found = {**text, **floats}
+    return Block(count, {column: found[column] for column in COLUMNS})
 
 
 def _read(path: Path):
