@@ -24,10 +24,20 @@ def test_the_workers_start_from_a_fork_server_safe_with_threads():
 
 def test_a_worker_has_the_library_imported_before_its_first_file():
     modules = ("scipy.special", "pandas", "roadprofile.survey.work", "roadprofile.iso8608")
-    assert set(modules) <= set(WORKER_MODULES)
+    assert {"scipy.special", "roadprofile.survey.work"} <= set(WORKER_MODULES)
     with new_pool(2) as pool:
         found = pool.submit(eval, IMPORTED.format(modules=modules)).result()
     assert found == [True] * len(modules)
+
+
+def test_a_worker_has_not_imported_numpys_submodules_scipy_would_import_unused():
+    """`roadprofile.lean_scipy`: numpy's Fortran wrapper generator and test helpers, which
+    scipy's array-API layer imports and no survey uses, are not in the fork server's
+    workers (tests/test_lean_scipy.py)."""
+    modules = ("numpy.f2py", "numpy.testing", "scipy.special")
+    with new_pool(1) as pool:
+        found = pool.submit(eval, IMPORTED.format(modules=modules)).result()
+    assert found == [False, False, True]
 
 
 #: run in a fresh interpreter: import WORKER_MODULES, survey a file, print what it added

@@ -18,10 +18,13 @@ __all__ = ["WORKER_MODULES", "start_workers_early", "start_workers_for", "worker
 #: worker starts warm (its first file costs what its others do). The fork server imports
 #: `roadprofile.lifeline` first: it dies with the survey's process. Not `scipy.signal` nor
 #: `scipy.stats`: a survey needs neither (`roadprofile.recursion`, `roadprofile.tapers`),
-#: and they were most of the workers' start (tests/survey/test_pool.py).
+#: and they were most of the workers' start (tests/survey/test_pool.py). pandas is imported
+#: without pyarrow (`roadprofile.lean_pandas`: a worker parses numbers), scipy without the
+#: numpy submodules it would import unused (`roadprofile.lean_scipy`).
 WORKER_MODULES = (
     "numpy",
-    "pandas",
+    "roadprofile.lean_pandas",
+    "roadprofile.lean_scipy",
     "scipy.linalg",
     "scipy.special",
     "roadprofile",
