@@ -156,10 +156,15 @@ class Pool:
 
     def __call__(self):
         own0, _ = _usage()
-        tree = Tree(os.getpid())
+        # in this process: nothing to poll, and the poller's thread (its /proc reads every
+        # POLL_S) took the GIL and 0.5-0.6 s of CPU beside a 500-file survey of 8 s here
+        tree = Tree(os.getpid()) if self.workers > 1 else None
         start = time.perf_counter()
         table = rp.survey(self.folder, workers=self.workers)
         wall = time.perf_counter() - start
+        if tree is None:
+            own1, _ = _usage()
+            return wall, own1 - own0, own1 - own0, table
         tree.stop()
         own1, _ = _usage()
         # the workers: forked by the fork server (our child, as the resource tracker is)
