@@ -234,9 +234,14 @@ def part_path(folder: Path, path: str, options: Mapping[str, Any]) -> Path:
 
 
 def has_pyarrow() -> bool:
-    """Whether pyarrow (Parquet) is installed."""
+    """Whether pyarrow's Parquet writer is installed.
+
+    Imported here: `check_writable` asks before a survey's first file, and the survey's
+    workers start beside it, so the import (0.05 s) is not one more wait after the last
+    file.
+    """
     try:
-        import pyarrow  # noqa: F401
+        import pyarrow.parquet  # noqa: F401
     except ImportError:
         return False
     return True
