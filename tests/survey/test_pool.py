@@ -180,3 +180,55 @@ def test_the_workers_run_one_blas_thread_unless_the_user_says_otherwise(given):
     assert mine == dict.fromkeys(workers_env, None) | {"OPENBLAS_NUM_THREADS": given}
     if given is None:  # the worker's threads: its own, the watchdog's, no BLAS pool
         assert count <= 2
+
+
+#: run in a fresh interpreter: ``roadprofile survey`` on a pool, noting at its first task
+#: handed to a worker whether this process had imported pandas
+FIRST_TASK = """
+import concurrent.futures.process as process, sys
+from roadprofile.command import main
+submit = process.ProcessPoolExecutor.submit
+seen = []
+def noted(self, *args, **kwargs):
+    seen.append("pandas" in sys.modules)
+    return submit(self, *args, **kwargs)
+process.ProcessPoolExecutor.submit = noted
+sys.argv = ["roadprofile", "survey", *sys.argv[1:]]
+try:
+    main()
+except SystemExit as exit:
+    print("exit", exit.code, file=sys.stderr)
+print("pandas at the first task:", seen[0], "tasks:", len(seen))
+"""
+
+
+def test_the_command_hands_out_the_files_before_it_imports_pandas(tmp_path):
+    """The workers' fork server is ready before the command could import pandas (0.3-0.5
+    s): the command hands them their files first, then imports the table's pandas while
+    they survey (issue 19)."""
+    import subprocess
+    import sys
+
+    import numpy as np
+    import pandas as pd
+
+    import roadprofile as rp
+
+    rng = np.random.default_rng(5)
+    for k in range(3):
+        tracks = [
+            rp.Profile(np.cumsum(rng.standard_normal(1601)) * 1e-3, dx=0.25, name=name)
+            for name in ("LEFT", "RIGHT")
+        ]
+        rp.write(tracks, tmp_path / f"run_{k}.erd")
+    table = tmp_path / "table.csv"
+    done = subprocess.run(
+        [sys.executable, "-c", FIRST_TASK, str(tmp_path), "-o", str(table), "--workers", "2"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip().splitlines()[-1] == "pandas at the first task: False tasks: 3"
+    written = pd.read_csv(table)
+    assert written["error"].isna().all() and written["source"].nunique() == 3

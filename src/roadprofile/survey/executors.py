@@ -97,6 +97,10 @@ class Completed:
                     broken.extend(i for rest in batches[k:] for i in rest)
                     break
                 futures[future] = batch
+            # the table's pandas (`frame_blocks`), imported while the workers survey the
+            # files just handed them: not before they start, nor after the last file
+            import pandas  # noqa: F401
+
             for future in as_completed(futures):
                 try:
                     packed = future.result()

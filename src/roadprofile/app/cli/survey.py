@@ -70,7 +70,8 @@ def run(args: argparse.Namespace) -> ExitStatus:
         from roadprofile.survey.startup import start_workers_early
 
         start_workers_early()  # the workers' imports beside this process's
-        import pandas  # noqa: F401  the table's, now beside them rather than after the last file
+        # not pandas: the workers' fork server is ready before this process could import
+        # it, so it comes once they have their files (`roadprofile.survey.executors`)
     import shutil
 
     import roadprofile as rp
