@@ -216,6 +216,32 @@ def test_a_spoilt_part_is_no_part_and_its_file_is_surveyed_again(network, tmp_pa
     pd.testing.assert_frame_equal(again, first, check_exact=True)
 
 
+def test_the_text_columns_of_blocks_are_their_cells_one_by_one():
+    """`frame_blocks` makes a block's column that repeats one text (a file's source) once:
+    the same cells as `table_text` of each, with None, NaN, text that is not UTF-8 and
+    columns that change within a block."""
+    from roadprofile.survey.table import Block, frame_blocks, table_text
+
+    columns = {
+        "source": [["a.erd"] * 3, ["b\udcff.erd"] * 2, ["a.erd"], []],
+        "track": [["LEFT", "LEFT", "RIGHT"], ["LEFT", None], [None], []],
+        "iso8608_class": [[None] * 3, ["B", "B"], [float("nan")], []],
+        "error": [[None, None, None], [None, "bad"], ["x\udcfe"], []],
+    }
+    found = []
+    for k in range(4):
+        count = len(columns["source"][k])
+        block = {c: [None] * count if c in TEXT_COLUMNS else np.zeros(count) for c in COLUMNS}
+        block.update({c: values[k] for c, values in columns.items()})
+        found.append(Block(count, block))
+    table = frame_blocks(found)
+    for column, values in columns.items():
+        cells = [v for block in values for v in block]
+        expected = [None if v is None or v != v else table_text(v) for v in cells]
+        assert table[column].tolist() == expected
+    assert table["source"].tolist()[3] == table_text("b\udcff.erd") == "b\\xff.erd"
+
+
 def test_a_part_keeps_odd_floats_and_refuses_what_is_not_one_of_its_format(tmp_path):
     from roadprofile.survey.table import Block, frame, frame_blocks, read_part, write_part
 

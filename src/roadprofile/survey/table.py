@@ -97,18 +97,33 @@ def frame_blocks(found: list[Block]):
     data = {}
     for column in COLUMNS:
         if column in TEXT_COLUMNS:
-            cells: dict = {}  # a file's source and labels repeat on its rows: made once
-            values = [
-                v if v is None else _cell(v, cells)
-                for block in found
-                for v in block.columns[column]
-            ]
-            data[column] = pd.Series(values, dtype=object)
+            data[column] = pd.Series(_text_column(found, column), dtype=object)
         else:
             parts = [block.columns[column] for block in found]
             numbers = np.concatenate(parts) if parts else np.empty(0)
             data[column] = pd.Series(numbers, dtype="float64")
     return pd.DataFrame(data, columns=list(COLUMNS))
+
+
+def _text_column(found: list[Block], column: str) -> list:
+    """The cells of text `column` of the blocks `found`, in order (`_cell`).
+
+    A file's source and labels are the same text on each of its rows, and an empty column
+    is None on each: such a column of a block is made once (its cell repeated), not cell
+    by cell; the texts are `table_text` of each, made once (memoised in ``cells``).
+    """
+    cells: dict = {}
+    values: list = []
+    for block in found:
+        texts = block.columns[column]
+        if not texts:
+            continue
+        first = texts[0]
+        if texts.count(first) == len(texts):  # one text (or None) on every row
+            values.extend([None if first is None else _cell(first, cells)] * len(texts))
+        else:
+            values.extend(v if v is None else _cell(v, cells) for v in texts)
+    return values
 
 
 class Block:
