@@ -250,6 +250,11 @@ def main(argv: list[str] | None = None) -> int:
     print(f"1 -> 2 workers: {one / two:.2f}x best (goal >= {GOAL_SPEED_UP}x); the machine's "
           f"own 1 -> 2 processes on a pure-CPU loop, each round: "
           f"{', '.join(f'{x:.2f}x' for x in speed_ups)} (2.0x on a quiet machine)")
+    used = statistics.median(r.own_cpu + r.workers_cpu for r in runs[list(cases)[0]])
+    print(f"1 -> 2 workers, the most two cores give for the CPU the 2-worker case uses "
+          f"(median {used:.2f} s: its imports twice, in the command and in the workers' fork "
+          f"server): 2 x {one:.2f} / {used:.2f} = {2 * one / used:.2f}x, were both busy from "
+          "its first instant to its last")
     for k in range(len(args.src)):
         two_k, one_k = best(f"--src {k}: CLI, 2 workers"), best(f"--src {k}: CLI, 1 worker")
         theirs = pd.read_parquet(work / f"two-{k}.parquet")
