@@ -12,8 +12,10 @@ Imported first, this module imports pandas while ``import pyarrow`` fails, as wh
 pyarrow is not installed: pandas then keeps its string columns in Python objects, as it
 documents for that case. Afterwards pyarrow can be imported as ever; the pandas of this
 process goes on as imported without it. In a process that has imported pandas already,
-importing this does nothing more. The survey workers' fork server imports it
-(`roadprofile.survey.startup.WORKER_MODULES`). It has nothing to offer a caller.
+importing this does nothing more. The fork server of the ``roadprofile`` command's survey
+workers imports it (`roadprofile.survey.startup.COMMAND_WORKER_MODULES`), not that of a
+script's `rp.survey`, whose later pools of its own share it. It has nothing to offer a
+caller.
 """
 
 from __future__ import annotations

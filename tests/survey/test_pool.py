@@ -24,7 +24,7 @@ def test_the_workers_start_from_a_fork_server_safe_with_threads():
 
 def test_a_worker_has_the_library_imported_before_its_first_file():
     modules = ("scipy.special", "pandas", "roadprofile.survey.work", "roadprofile.iso8608")
-    assert {"scipy.special", "roadprofile.survey.work"} <= set(WORKER_MODULES)
+    assert set(modules) <= set(WORKER_MODULES)
     with new_pool(2) as pool:
         found = pool.submit(eval, IMPORTED.format(modules=modules)).result()
     assert found == [True] * len(modules)
@@ -114,7 +114,7 @@ def test_python_m_roadprofile_starts_a_surveys_workers_before_parsing(
     from roadprofile.survey import startup
 
     started = []
-    monkeypatch.setattr(startup, "start_workers_early", lambda: started.append(True))
+    monkeypatch.setattr(startup, "start_command_workers", lambda: started.append(True))
     startup.start_workers_for(argv)
     assert started == ([True] if starts else [])
 

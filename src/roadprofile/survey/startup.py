@@ -12,18 +12,24 @@ from collections.abc import Sequence
 
 from roadprofile import workers
 
-__all__ = ["WORKER_MODULES", "start_workers_early", "start_workers_for", "worker_context"]
+__all__ = [
+    "COMMAND_WORKER_MODULES",
+    "WORKER_MODULES",
+    "start_command_workers",
+    "start_workers_early",
+    "start_workers_for",
+    "worker_context",
+]
 
 #: What a worker imports to survey a file, imported once by the fork server, so that every
 #: worker starts warm (its first file costs what its others do). The fork server imports
 #: `roadprofile.lifeline` first: it dies with the survey's process. Not `scipy.signal` nor
 #: `scipy.stats`: a survey needs neither (`roadprofile.recursion`, `roadprofile.tapers`),
-#: and they were most of the workers' start (tests/survey/test_pool.py). pandas is imported
-#: without pyarrow (`roadprofile.lean_pandas`: a worker parses numbers), scipy without the
-#: numpy submodules it would import unused (`roadprofile.lean_scipy`).
+#: and they were most of the workers' start (tests/survey/test_pool.py). scipy is imported
+#: without the numpy submodules it would import unused (`roadprofile.lean_scipy`).
 WORKER_MODULES = (
     "numpy",
-    "roadprofile.lean_pandas",
+    "pandas",
     "roadprofile.lean_scipy",
     "scipy.linalg",
     "scipy.special",
@@ -40,6 +46,16 @@ WORKER_MODULES = (
     "roadprofile.spectrum",
     "roadprofile.survey.work",
     "roadprofile.tapers",
+)
+
+
+#: What the fork server the ``roadprofile`` command starts for its survey imports:
+#: `WORKER_MODULES`, pandas without pyarrow (`roadprofile.lean_pandas`: 0.06-0.12 s of the
+#: start before the first file), for its workers only parse numbers and send back rows.
+#: Not for the pool of a script's `rp.survey`: multiprocessing has one fork server a
+#: process, and a script's own later pools on it keep pandas as the script has it.
+COMMAND_WORKER_MODULES = tuple(
+    "roadprofile.lean_pandas" if name == "pandas" else name for name in WORKER_MODULES
 )
 
 
@@ -61,6 +77,12 @@ def start_workers_early() -> None:
     workers.start_early(WORKER_MODULES)
 
 
+def start_command_workers() -> None:
+    """`start_workers_early` for the ``roadprofile`` command's own survey: its fork server
+    preloads `COMMAND_WORKER_MODULES` (nothing if one runs already)."""
+    workers.start_early(COMMAND_WORKER_MODULES)
+
+
 def start_workers_for(argv: Sequence[str]) -> None:
     """`start_workers_early` for a command line ``survey ...`` that will survey on a pool.
 
@@ -79,4 +101,4 @@ def start_workers_for(argv: Sequence[str]) -> None:
             return
         if arg == "--workers" and argv[i + 1 : i + 2] == ["1"] or arg == "--workers=1":
             return
-    start_workers_early()
+    start_command_workers()

@@ -67,9 +67,9 @@ def _kept(exc: Exception, parts) -> str:
 def run(args: argparse.Namespace) -> ExitStatus:
     """``survey``: write the table, then its summary; exit 3 if some files are error rows."""
     if args.scheduler is None and args.workers != 1:
-        from roadprofile.survey.startup import start_workers_early
+        from roadprofile.survey.startup import start_command_workers
 
-        start_workers_early()  # the workers' imports beside this process's
+        start_command_workers()  # the workers' imports beside this process's
         # not pandas: the workers' fork server is ready before this process could import
         # it, so it comes once they have their files (`roadprofile.survey.executors`)
     import shutil
