@@ -51,16 +51,15 @@ def weighted_iri(rows) -> float:
     return float(np.dot(iri[keep], length[keep]) / total) if total > 0 else float("nan")
 
 
-def per_file(table):
+def per_file(road):
     """A row per file surveyed: ``source``, ``track`` (its first), ``length_m``,
     ``excluded_m`` (of its segments that overlap an exclusion) and ``iri_m_per_km`` over
     the other segments (`weighted_iri`, the same operations), files in the order of the
-    table. The columns are taken out of the table once, not per file (a survey has
-    thousands).
+    table. `road` is `first_tracks` of the table (its caller has them already). The
+    columns are taken out of it once, not per file (a survey has thousands).
     """
     import pandas as pd
 
-    road = first_tracks(table)
     length = (road["end_m"] - road["start_m"]).to_numpy(dtype=float)
     kept = _unmarked(road).to_numpy()
     iri = road["iri_m_per_km"].to_numpy(dtype=float)

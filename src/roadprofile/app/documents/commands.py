@@ -235,7 +235,7 @@ def survey_document(
             f"excluded_{road_key}": row["excluded_m"] * per_m,
             **dict([quantity("iri_m_per_km", _number(row["iri_m_per_km"]), units)]),
         }
-        for row in per_file(table).to_dict(orient="records")
+        for row in per_file(road).to_dict(orient="records")
     ]
     body = {
         "output": output,
