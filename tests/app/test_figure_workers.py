@@ -14,6 +14,7 @@ import re
 import subprocess
 import sys
 import time
+import types
 from pathlib import Path
 
 import numpy as np
@@ -102,6 +103,41 @@ print(sorted({{m.split(".")[0] for m in sys.modules}} & {{"scipy", "statsmodels"
                           env=dict(os.environ, PYTHONPATH=str(SRC)))
     assert done.returncode == 0, done.stderr
     assert done.stdout.strip() == "[]"
+
+
+def test_a_worker_unpickles_the_reports_analysis_without_importing_anything(tmp_path):
+    # the fork server imports every module the analysis is made of: a worker's first figure
+    # does not import them on the critical path (80 ms on both workers, after the analysis)
+    import pickle
+
+    import roadprofile as rp
+    from roadprofile.app.analysis import analyze
+
+    passes = rp.datasets.walking_profiler()
+    analysis = analyze(passes, sources=["a", "b", "c"][: len(passes)], smoothness=True)
+    assert analysis.smoothness is not None and analysis.sweep is not None
+    assert analysis.fits and analysis.spectrum is not None
+    data = tmp_path / "analysis.pickle"
+    with data.open("wb") as file:  # its read-only mappings as dicts (the workers' are alike)
+        pickler = pickle.Pickler(file)
+        pickler.dispatch_table = {types.MappingProxyType: lambda m: (dict, (dict(m),))}
+        pickler.dump(analysis)
+    code = f"""
+import importlib, pickle, sys
+sys.path.insert(0, {str(SRC)!r})
+from roadprofile.app.figure_workers import FIGURE_MODULES
+for name in ("roadprofile.lifeline", *FIGURE_MODULES):
+    importlib.import_module(name)
+before = set(sys.modules)
+analysis = pickle.loads(open({str(data)!r}, "rb").read())
+print(len(vars(analysis)), sorted(set(sys.modules) - before))
+"""
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=str(SRC)))
+    assert done.returncode == 0, done.stderr
+    count, imported = done.stdout.split(maxsplit=1)
+    assert int(count) > 10
+    assert imported.strip() == "[]"
 
 
 def test_the_fork_server_leaves_its_objects_out_of_the_workers_collections():

@@ -53,8 +53,10 @@ _MAX_WORKERS = 16
 
 #: What a figure worker imports, by its fork server, while the command analyses: matplotlib
 #: on the Agg canvas (without what a figure never uses: `roadprofile.app.report.
-#: lean_matplotlib`), the figure functions and their PNG encoding, and what their arguments
-#: (the analysis, pickled) are made of. None of it imports scipy (0.6-1 s more).
+#: lean_matplotlib`), the figure functions and their PNG encoding, and every module of what
+#: their arguments (the analysis, pickled) are made of: else each worker imports them when
+#: it unpickles its first figure's (80 ms, after the analysis, on both workers). None of it
+#: imports scipy (0.6-1 s more).
 FIGURE_MODULES = (
     "numpy",
     "pandas",
@@ -65,6 +67,12 @@ FIGURE_MODULES = (
     "vehicle.plot",
     "vehicle.sweep",
     "roadprofile.app.analysis",
+    # the classes of the analysis's parts: its fits, spectrum, statistics and smoothness
+    "roadprofile.iso8608",
+    "roadprofile.stats",
+    "roadprofile.app.smoothness",
+    "roadprofile.smoothness.profilograph",
+    "roadprofile.smoothness.straightedge",
     "roadprofile.app.report.figures",
     "roadprofile.app.report.minor_ticks",
     "roadprofile.app.report.png",
