@@ -16,13 +16,14 @@ After each round, the machine's own 1 -> 2 process speed-up on a pure-CPU loop i
 (2.0x when two cores are free; on a shared machine, what the others leave): the ratios
 above are to be read against it.
 
-The cases alternate, round by round (``--repeats``, default 3), so each sees the same load
-of a shared machine; the best and the median are printed, with the ratios of the bests
-(goals, issue 19: CLI 2 workers <= 4.0 s, <= 3x the floor, 1 -> 2 workers >= 1.8x), the
-time from the command's start to its first file done (the first part, ``.OUT.parts/*``,
-seen by polling every ``bench_survey.POLL_S``), and peak RSS: the command's own (``ru_maxrss`` of
-``os.wait4``) and the largest of its workers (their ``VmHWM``, read from ``/proc`` while
-they run). CPU: the command's own (``os.wait4``) and its workers' (``/proc``, sampled).
+The cases alternate, round by round (``--repeats``, default 3), each round starting with
+the next case, so each sees the same load of a shared machine; the best and the median are
+printed, with the ratios of the bests (goals, issue 19: CLI 2 workers <= 4.0 s, <= 3x the
+floor, 1 -> 2 workers >= 1.8x), the time from the command's start to its first file done
+(the first part, ``.OUT.parts/*``, seen by polling every ``bench_survey.POLL_S``), and peak
+RSS: the command's own (``ru_maxrss`` of ``os.wait4``) and the largest of its workers
+(their ``VmHWM``, read from ``/proc`` while they run). CPU: the command's own
+(``os.wait4``) and its workers' (``/proc``, sampled).
 
 ``--src DIR`` (repeatable) runs the CLI cases of another checkout's ``src`` too, in the same
 rounds (e.g. a ``git worktree`` of an older commit), for a before/after under the same load.
@@ -205,9 +206,12 @@ def main(argv: list[str] | None = None) -> int:
     cases.update(others)
     runs: dict[str, list[Run]] = {name: [] for name in cases}
     load = [os.getloadavg()[0]]
-    for _ in range(args.repeats):
-        for name, case in cases.items():
-            runs[name].append(case())
+    names = list(cases)
+    for k in range(args.repeats):
+        # each round starts with another case: the one after the calibration loop (both
+        # cores busy just before) ran 8 % slower than the same code later in the round
+        for name in names[k % len(names) :] + names[: k % len(names)]:
+            runs[name].append(cases[name]())
         found = subprocess.run([sys.executable, str(burn), str(BURN)], capture_output=True,
                                text=True, check=True)
         speed_ups.append(float(found.stdout))
