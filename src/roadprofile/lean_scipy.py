@@ -1,12 +1,13 @@
 """scipy imported without the numpy submodules its array-API layer copies but never uses.
 
-scipy (1.15 onwards) wraps numpy in a copy of the ``array_api_compat`` package, whose
+scipy (1.17, as measured) wraps numpy in a copy of the ``array_api_compat`` package, whose
 numpy namespace is made by ``from numpy import *`` and a look at every name of
-``dir(numpy)``. numpy loads a dozen of its submodules only when first asked for
+``dir(numpy)``. numpy loads several of its submodules only when first asked for
 (``numpy.f2py``, ``numpy.testing``, ``numpy.polynomial``, ...), so that copy imports them
-all: 0.1-0.2 s of scipy's 0.25-0.45 s import after numpy and pandas on a 2-core machine,
-in every process that imports scipy (issue 19), for the Fortran wrapper generator and the
-test helpers above all, which no computation of this library calls.
+all, in every process that imports scipy: the Fortran wrapper generator (75 ms) and the
+test helpers (76 ms) above all, which no computation of this library calls. After numpy
+and pandas, scipy's import took 0.22-0.44 s with them and 0.15-0.29 s without, on a 2-core
+machine (issue 19).
 
 Imported, this module imports `scipy.special` (and so scipy's array-API layer) while each
 of numpy's submodules that is not yet imported stands in numpy's namespace as a

@@ -252,8 +252,8 @@ def has_pyarrow() -> bool:
     """Whether pyarrow's Parquet writer is installed.
 
     Imported here: `check_writable` asks before a survey's first file, and the survey's
-    workers start beside it, so the import (0.05 s) is not one more wait after the last
-    file.
+    workers start beside it, so the import (0.05-0.13 s, with pyarrow itself) is not one
+    more wait after the last file.
     """
     try:
         import pyarrow.parquet  # noqa: F401
